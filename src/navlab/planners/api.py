@@ -1,0 +1,161 @@
+"""``plan`` and ``compare``: the calls that the command line and the tools make."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+from navlab.core.budget import Budget
+from navlab.core.errors import InvalidOption
+from navlab.core.grid import GridMap
+from navlab.core.problem import SQRT2, MoveModel, Problem
+from navlab.core.result import PlanResult
+from navlab.planners import registry
+
+__all__ = ["MOVE_OPTIONS", "compare", "plan", "planner_options"]
+
+MOVE_OPTIONS = ("connectivity", "diagonal_cost", "corner_cutting")
+
+
+def planner_options() -> set[str]:
+    """Every option name that some registered planner takes."""
+    return {name for spec in registry.specs() for name in spec.options}
+
+
+def _split_options(
+    algorithm: str, options: dict[str, Any], *, strict: bool
+) -> tuple[registry.PlannerSpec, MoveModel, dict[str, Any], tuple[str, ...]]:
+    spec = registry.get(algorithm)
+    moves = MoveModel(
+        connectivity=options.pop("connectivity", 8),
+        diagonal_cost=options.pop("diagonal_cost", SQRT2),
+        corner_cutting=options.pop("corner_cutting", False),
+    )
+    known = planner_options()
+    unknown = sorted(set(options) - known)
+    if unknown:
+        raise InvalidOption(
+            f"unknown option(s) {', '.join(unknown)}; planners take "
+            f"{', '.join(sorted(known | set(MOVE_OPTIONS)))}"
+        )
+    taken = {k: v for k, v in options.items() if k in spec.options}
+    ignored = sorted(k for k in options if k not in spec.options)
+    notes: tuple[str, ...] = ()
+    if ignored and strict:
+        notes = (f"{algorithm} takes no {', '.join(ignored)} (ignored)",)
+    return spec, moves, taken, notes
+
+
+def plan(
+    grid: GridMap,
+    start: Sequence[int],
+    goal: Sequence[int],
+    algorithm: str = "astar",
+    *,
+    budget: Budget | None = None,
+    max_expansions: int | None = None,
+    time_limit: float | None = None,
+    record: bool = False,
+    **options: Any,
+) -> PlanResult:
+    """Plan a path from ``start`` to ``goal`` on ``grid`` with a registered planner.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map.
+    start, goal : (int, int)
+        Cells ``(x, y)`` = (column, row), 0-based from the top-left.
+    algorithm : str
+        A name from :func:`navlab.planners.registry.names`: ``bfs``, ``dfs``,
+        ``dijkstra``, ``greedy``, ``astar``, ``bidirectional``.
+    budget : Budget, optional
+        Limits; or give ``max_expansions`` / ``time_limit`` (seconds) directly.
+    record : bool
+        Keep the expansion order (``result.expansion_order``) for pictures.
+    **options
+        The move model: ``connectivity`` (4 or 8, default 8), ``diagonal_cost``
+        (default sqrt 2), ``corner_cutting`` (default False); and the planner's own
+        options: ``heuristic`` (zero, manhattan, chebyshev, octile, euclidean;
+        default octile) and ``weight`` (A* only, >= 1). An option that this planner
+        does not take is ignored with a note in the result; an option that no
+        planner takes is an error.
+
+    Returns
+    -------
+    PlanResult
+        ``found``, ``path``, ``cost``, ``expanded``, ... ; no path is a status, not an
+        exception.
+
+    Raises
+    ------
+    StartInvalid, GoalInvalid
+        An endpoint outside the map or on an obstacle.
+    UnknownAlgorithm, InvalidOption
+        A bad name or option value.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab import GridMap, plan
+    >>> grid = GridMap.from_occupancy(np.zeros((4, 6), bool))
+    >>> r = plan(grid, (0, 0), (5, 3))
+    >>> r.found, round(r.cost, 4), len(r.path)
+    (True, 6.2426, 6)
+    >>> plan(grid, (0, 0), (5, 3), algorithm="bfs", connectivity=4).cost
+    8.0
+    """
+    if budget is None and (max_expansions is not None or time_limit is not None):
+        budget = Budget(max_expansions=max_expansions, time_limit=time_limit)
+    elif max_expansions is not None or time_limit is not None:
+        raise InvalidOption("give either budget or max_expansions/time_limit, not both")
+    spec, moves, taken, notes = _split_options(algorithm, dict(options), strict=True)
+    problem = Problem(grid, tuple(start), tuple(goal), moves)  # type: ignore[arg-type]
+    result = spec.func(problem, budget=budget, record=record, **taken)
+    if notes:
+        object.__setattr__(result, "notes", result.notes + notes)
+    return result
+
+
+def compare(
+    grid: GridMap,
+    start: Sequence[int],
+    goal: Sequence[int],
+    algorithms: Iterable[str] | None = None,
+    *,
+    budget: Budget | None = None,
+    record: bool = False,
+    **options: Any,
+) -> list[PlanResult]:
+    """Run several planners (default: every registered one) on the same problem.
+
+    Options are shared; each planner takes those it declares and ignores the rest
+    silently (``heuristic`` means nothing to BFS).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab import GridMap, compare
+    >>> grid = GridMap.from_occupancy(np.zeros((5, 5), bool))
+    >>> [(r.algorithm, round(r.cost, 3)) for r in compare(grid, (0, 0), (4, 4))][:3]
+    [('bfs', 5.657), ('dfs', 9.657), ('dijkstra', 5.657)]
+    """
+    names = list(algorithms) if algorithms is not None else registry.names()
+    if not names:
+        raise InvalidOption("no algorithms to compare")
+    results = []
+    for name in names:
+        spec, moves, taken, _ = _split_options(name, dict(options), strict=False)
+        problem = Problem(grid, tuple(start), tuple(goal), moves)  # type: ignore[arg-type]
+        results.append(spec.func(problem, budget=budget, record=record, **taken))
+    return results
+
+
+def suboptimality(result: PlanResult, optimum: float) -> float:
+    """``cost / optimum`` (1.0 is optimal; ``inf`` when not found; 1.0 for a zero optimum)."""
+    if not result.found:
+        return math.inf
+    if optimum == 0:
+        return 1.0 if result.cost == 0 else math.inf
+    return result.cost / optimum

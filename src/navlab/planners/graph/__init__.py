@@ -1,0 +1,1 @@
+"""Graph search on the grid: BFS, DFS, Dijkstra, greedy, A*, weighted A*, bidirectional A*."""

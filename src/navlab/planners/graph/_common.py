@@ -1,0 +1,166 @@
+"""Pieces shared by the graph-search planners: the chunked driver and the result."""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navlab.core.budget import Budget, _BudgetClock
+from navlab.core.problem import Problem
+from navlab.core.result import PlanResult, PlanStatus
+from navlab.planners.graph import _core
+from navlab.planners.graph.space import GridGraph
+
+__all__ = ["SearchRun", "drive", "ensure_compiled", "path_length", "trivial_result"]
+
+_COMPILED: set[str] = set()
+
+
+def ensure_compiled(kernel: str, planner: Callable[[Problem], object]) -> None:
+    """Run ``planner`` once on a tiny map so that its kernel is compiled (or loaded
+    from numba's cache) before anything is timed; once per kernel and process."""
+    if kernel in _COMPILED:
+        return
+    _COMPILED.add(kernel)
+    from navlab.core.grid import GridMap
+
+    tiny = GridMap.from_occupancy(np.zeros((2, 3), dtype=bool))
+    planner(Problem(tiny, (0, 0), (2, 1)))
+
+
+def drive(
+    clock: _BudgetClock,
+    expanded: Callable[[], int],
+    step: Callable[[int], int],
+    grow: Callable[[], None],
+) -> PlanStatus:
+    """Run a resumable kernel in chunks until it answers or the budget stops it."""
+    while True:
+        limit, why = clock.next_chunk(expanded())
+        if why is not None:
+            return why
+        code = step(expanded() + limit)
+        if code == _core.GROW:
+            grow()
+        elif code == _core.FOUND:
+            return PlanStatus.FOUND
+        elif code == _core.EXHAUSTED:
+            return PlanStatus.NO_PATH
+
+
+def path_length(path: NDArray[np.int64]) -> float:
+    """Geometric length (cells) of a path of (x, y) cells."""
+    if len(path) < 2:
+        return 0.0
+    d = np.abs(np.diff(path, axis=0))
+    diag = int(np.count_nonzero(d.sum(axis=1) == 2))
+    return float(len(d) - diag + diag * math.sqrt(2.0))
+
+
+class SearchRun:
+    """Collects what one query produces and turns it into a :class:`PlanResult`."""
+
+    def __init__(
+        self,
+        algorithm: str,
+        problem: Problem,
+        graph: GridGraph,
+        budget: Budget | None,
+        record: bool,
+        order_len: int,
+    ):
+        self.algorithm = algorithm
+        self.problem = problem
+        self.graph = graph
+        self.record = record
+        self.order = np.empty(order_len if record else 1, dtype=np.int32)
+        self.clock = (budget or Budget()).start()
+        self.t0 = time.perf_counter()
+
+    def result(
+        self,
+        status: PlanStatus,
+        path_idx: NDArray[np.int32] | None,
+        *,
+        expanded: int,
+        generated: int,
+        max_frontier: int,
+        order_len: int,
+        options: dict[str, Any],
+        heuristic_admissible: bool | None,
+        optimal: bool,
+        notes: tuple[str, ...],
+    ) -> PlanResult:
+        """Build the result; the search time stops here."""
+        time_ms = (time.perf_counter() - self.t0) * 1e3
+        kwargs: dict[str, Any] = {}
+        if status is PlanStatus.FOUND and path_idx is not None:
+            path = self.graph.cells(path_idx)
+            path.setflags(write=False)
+            kwargs.update(path=path, cost=path_cost(self.graph, path_idx), length=path_length(path))
+        order = None
+        if self.record:
+            order = self.graph.cells(self.order[:order_len])
+            order.setflags(write=False)
+        return PlanResult(
+            algorithm=self.algorithm,
+            status=status,
+            start=self.problem.start,
+            goal=self.problem.goal,
+            expanded=int(expanded),
+            generated=int(generated),
+            max_frontier=int(max_frontier),
+            time_ms=time_ms,
+            expansion_order=order,
+            options=options,
+            heuristic_admissible=heuristic_admissible,
+            optimal=optimal,
+            notes=notes,
+            **kwargs,
+        )
+
+
+def path_cost(graph: GridGraph, path_idx: NDArray[np.int32]) -> float:
+    """Sum of the move costs along a path of padded indices (the cost model's own sum)."""
+    if len(path_idx) < 2:
+        return 0.0
+    p = np.asarray(path_idx, dtype=np.int64)
+    step = np.abs(np.diff(p))
+    diag = (step != 1) & (step != graph.wp)
+    d = np.where(diag, graph.moves.diagonal_cost, 1.0)
+    if graph.has_cost:
+        c = graph.cost[p]
+        d = d * 0.5 * (c[:-1] + c[1:])
+    return float(math.fsum(d.tolist()))
+
+
+def trace(parent: NDArray[np.int32], node: int, scratch: NDArray[np.int32]) -> NDArray[np.int32]:
+    """Parent chain from ``node`` back to the root (-1), as root-first indices."""
+    n = _core.trace_parents(parent, node, scratch)
+    return scratch[:n][::-1].copy()
+
+
+def trivial_result(algorithm: str, problem: Problem, graph: GridGraph, **meta: Any) -> PlanResult:
+    """The answer when start equals goal: a one-cell path of cost 0."""
+    path = np.array([problem.start], dtype=np.int64)
+    path.setflags(write=False)
+    return PlanResult(
+        algorithm=algorithm,
+        status=PlanStatus.FOUND,
+        start=problem.start,
+        goal=problem.goal,
+        path=path,
+        cost=0.0,
+        length=0.0,
+        expanded=0,
+        generated=0,
+        max_frontier=0,
+        time_ms=0.0,
+        expansion_order=np.zeros((0, 2), dtype=np.int64) if meta.pop("record", False) else None,
+        **meta,
+    )

@@ -1,0 +1,407 @@
+"""Compiled search kernels over flat arrays (numba, cached).
+
+The grid is padded with a one-cell blocked border and flattened: padded cell
+``(row + 1, col + 1)`` has index ``(row + 1) * wp + col + 1`` with ``wp = width + 2``.
+Each cell carries an 8-bit mask of its legal moves (bit ``k`` = direction ``k`` of
+``DR``/``DC``), built once per map and move model, so the inner loop has no bounds
+checks and no corner tests.
+
+Per-query state is reused across queries through *generation stamps*: ``seen[i] ==
+gen`` means node ``i`` was generated in this query (its ``g`` and ``parent`` are
+valid), ``seen[i] == gen + 1`` that it is closed. A new query adds 2 to ``gen``
+instead of clearing O(N) memory.
+
+Every kernel is *resumable*: it runs until it finds the goal, exhausts the frontier,
+reaches ``stop_at`` expansions, or needs a bigger heap/stack, and returns a status
+code; all its state lives in the arrays passed in, so the Python driver can check a
+time budget, grow a buffer, or report progress between calls and then continue.
+
+Counters (``ctr``, int64):
+
+======  ==============================================================
+index   meaning
+======  ==============================================================
+0       heap / stack / queue size (queue: head)
+1       expanded
+2       generated (pushes)
+3       open count (distinct nodes on the frontier)
+4       peak open count
+5       expansion-order length
+6       queue tail (BFS only)
+7       meeting edge, forward side (bidirectional)
+8       meeting edge, reverse side (bidirectional)
+9       peak of both frontiers together (bidirectional)
+======  ==============================================================
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+# Directions: E, W, S, N, then SE, SW, NE, NW. Straight moves are bits 0-3.
+DR = np.array([0, 0, 1, -1, 1, 1, -1, -1], dtype=np.int64)
+DC = np.array([1, -1, 0, 0, 1, -1, 1, -1], dtype=np.int64)
+
+FOUND = 0
+EXHAUSTED = 1
+PAUSED = 2
+GROW = 3
+
+H_ZERO, H_MANHATTAN, H_CHEBYSHEV, H_OCTILE, H_EUCLIDEAN = 0, 1, 2, 3, 4
+
+_C = {"cache": True, "nogil": True, "boundscheck": False}
+
+
+@njit(**_C)
+def heuristic(kind, dr, dc, diag_k):  # pragma: no cover - compiled
+    """Distance estimate for offsets ``dr``, ``dc`` (non-negative)."""
+    if kind == H_ZERO:
+        return 0.0
+    if kind == H_MANHATTAN:
+        return float(dr + dc)
+    lo = dr if dr < dc else dc
+    if kind == H_CHEBYSHEV:
+        return float(dr + dc - lo)
+    if kind == H_OCTILE:
+        # exact 8-connected free-space distance: (dx + dy) + (min(d, 2) - 2) * min
+        return float(dr + dc) + diag_k * lo
+    return np.sqrt(float(dr * dr + dc * dc))
+
+
+@njit(**_C)
+def _h_at(i, wp, goal_r, goal_c, kind, diag_k):  # pragma: no cover - compiled
+    r = i // wp
+    c = i - r * wp
+    dr = r - goal_r if r > goal_r else goal_r - r
+    dc = c - goal_c if c > goal_c else goal_c - c
+    return heuristic(kind, dr, dc, diag_k)
+
+
+@njit(**_C)
+def heap_push(keys, vals, n, key, val):  # pragma: no cover - compiled
+    """Push onto a binary min-heap of ``n`` entries; returns the new size."""
+    i = n
+    while i > 0:
+        p = (i - 1) >> 1
+        if keys[p] <= key:
+            break
+        keys[i] = keys[p]
+        vals[i] = vals[p]
+        i = p
+    keys[i] = key
+    vals[i] = val
+    return n + 1
+
+
+@njit(**_C)
+def heap_pop(keys, vals, n):  # pragma: no cover - compiled
+    """Remove the root of a heap of ``n > 0`` entries; returns the new size."""
+    n -= 1
+    key = keys[n]
+    val = vals[n]
+    i = 0
+    while True:
+        c = 2 * i + 1
+        if c >= n:
+            break
+        if c + 1 < n and keys[c + 1] < keys[c]:
+            c += 1
+        if keys[c] >= key:
+            break
+        keys[i] = keys[c]
+        vals[i] = vals[c]
+        i = c
+    if n > 0:
+        keys[i] = key
+        vals[i] = val
+    return n
+
+
+@njit(**_C)
+def _step_cost(i, j, k, cost, has_cost, diag):  # pragma: no cover - compiled
+    d = 1.0 if k < 4 else diag
+    if has_cost:
+        return d * 0.5 * (cost[i] + cost[j])
+    return d
+
+
+@njit(**_C)
+def best_first(
+    mask, cost, has_cost, wp, diag, goal,
+    g, parent, seen, gen, hkeys, hvals, ctr,
+    wg, wh, hkind, diag_k, stop_at, order, record,
+):  # pragma: no cover - compiled
+    """Best-first search on ``f = wg * g + wh * h`` (one kernel, four planners).
+
+    Dijkstra is ``(1, 0)``, A* ``(1, 1)``, weighted A* ``(1, w)``, greedy best-first
+    ``(0, 1)``. Stale heap entries are skipped on pop (lazy deletion); closed nodes
+    are never reopened, which keeps A* optimal for consistent heuristics and
+    weighted A* within its weight of optimal.
+    """
+    goal_r = goal // wp
+    goal_c = goal - goal_r * wp
+    closed = gen + np.uint32(1)
+    cap = hkeys.shape[0]
+    while ctr[0] > 0:
+        if ctr[1] >= stop_at:
+            return PAUSED
+        if ctr[0] + 8 > cap:
+            return GROW
+        cur = hvals[0]
+        ctr[0] = heap_pop(hkeys, hvals, ctr[0])
+        if seen[cur] == closed:
+            continue
+        seen[cur] = closed
+        ctr[1] += 1
+        ctr[3] -= 1
+        if record:
+            order[ctr[5]] = cur
+            ctr[5] += 1
+        if cur == goal:
+            return FOUND
+        m = mask[cur]
+        gcur = g[cur]
+        for k in range(8):
+            if not (m >> k) & 1:
+                continue
+            nb = cur + DR[k] * wp + DC[k]
+            s = seen[nb]
+            if s == closed:
+                continue
+            ng = gcur + _step_cost(cur, nb, k, cost, has_cost, diag)
+            if s == gen:
+                if ng >= g[nb]:
+                    continue
+                g[nb] = ng
+                parent[nb] = cur
+                if wg == 0.0:
+                    continue  # greedy: the key (h) did not change
+            else:
+                seen[nb] = gen
+                g[nb] = ng
+                parent[nb] = cur
+                ctr[3] += 1
+                if ctr[3] > ctr[4]:
+                    ctr[4] = ctr[3]
+            f = wg * ng
+            if wh != 0.0:
+                f += wh * _h_at(nb, wp, goal_r, goal_c, hkind, diag_k)
+            ctr[0] = heap_push(hkeys, hvals, ctr[0], f, nb)
+            ctr[2] += 1
+    return EXHAUSTED
+
+
+@njit(**_C)
+def breadth_first(
+    mask, cost, has_cost, wp, diag, goal,
+    g, parent, seen, gen, queue, ctr, stop_at, order, record,
+):  # pragma: no cover - compiled
+    """Breadth-first search (FIFO): fewest moves, whatever they cost.
+
+    Every node enters the queue once, so ``queue`` needs at most one slot per cell;
+    ``ctr[0]`` is the head and ``ctr[6]`` the tail.
+    """
+    closed = gen + np.uint32(1)
+    while ctr[0] < ctr[6]:
+        if ctr[1] >= stop_at:
+            return PAUSED
+        cur = queue[ctr[0]]
+        ctr[0] += 1
+        seen[cur] = closed
+        ctr[1] += 1
+        ctr[3] -= 1
+        if record:
+            order[ctr[5]] = cur
+            ctr[5] += 1
+        if cur == goal:
+            return FOUND
+        m = mask[cur]
+        for k in range(8):
+            if not (m >> k) & 1:
+                continue
+            nb = cur + DR[k] * wp + DC[k]
+            s = seen[nb]
+            if s == gen or s == closed:
+                continue
+            seen[nb] = gen
+            g[nb] = g[cur] + _step_cost(cur, nb, k, cost, has_cost, diag)
+            parent[nb] = cur
+            queue[ctr[6]] = nb
+            ctr[6] += 1
+            ctr[2] += 1
+            ctr[3] += 1
+            if ctr[3] > ctr[4]:
+                ctr[4] = ctr[3]
+    return EXHAUSTED
+
+
+@njit(**_C)
+def depth_first(
+    mask, cost, has_cost, wp, diag, goal,
+    g, parent, seen, gen, stack, ctr, stop_at, order, record,
+):  # pragma: no cover - compiled
+    """Depth-first search (LIFO), graph version: a node is expanded at most once.
+
+    A node may sit on the stack more than once; its parent is the last node that
+    pushed it, which is the entry popped first, so the parent chain is always a
+    path of expanded nodes back to the start. Neighbours are pushed in reverse
+    direction order so that direction 0 is tried first.
+    """
+    closed = gen + np.uint32(1)
+    cap = stack.shape[0]
+    while ctr[0] > 0:
+        if ctr[1] >= stop_at:
+            return PAUSED
+        if ctr[0] + 8 > cap:
+            return GROW
+        ctr[0] -= 1
+        cur = stack[ctr[0]]
+        if seen[cur] == closed:
+            continue
+        seen[cur] = closed
+        ctr[1] += 1
+        ctr[3] -= 1
+        if record:
+            order[ctr[5]] = cur
+            ctr[5] += 1
+        if cur == goal:
+            return FOUND
+        m = mask[cur]
+        for kk in range(8):
+            k = 7 - kk
+            if not (m >> k) & 1:
+                continue
+            nb = cur + DR[k] * wp + DC[k]
+            s = seen[nb]
+            if s == closed:
+                continue
+            if s != gen:
+                seen[nb] = gen
+                ctr[3] += 1
+                if ctr[3] > ctr[4]:
+                    ctr[4] = ctr[3]
+            g[nb] = g[cur] + _step_cost(cur, nb, k, cost, has_cost, diag)
+            parent[nb] = cur
+            stack[ctr[0]] = nb
+            ctr[0] += 1
+            ctr[2] += 1
+    return EXHAUSTED
+
+
+@njit(**_C)
+def _clean_top(keys, vals, n, seen, closed):  # pragma: no cover - compiled
+    """Drop stale (already closed) entries from the top of a heap; returns the size."""
+    while n > 0 and seen[vals[0]] == closed:
+        n = heap_pop(keys, vals, n)
+    return n
+
+
+@njit(**_C)
+def bidirectional(
+    mask, cost, has_cost, wp, diag, start, goal,
+    g_f, parent_f, seen_f, keys_f, vals_f, gen_f,
+    g_r, parent_r, seen_r, keys_r, vals_r, gen_r,
+    ctr_f, ctr_r, best, hkind, diag_k, stop_at, order, record,
+):  # pragma: no cover - compiled
+    """Bidirectional A* with the average potential (Ikeda et al.; Goldberg & Harrelson).
+
+    Both searches are Dijkstra on reduced costs with ``p_f(v) = (h_goal(v) -
+    h_start(v)) / 2`` and ``p_r = -p_f``; with consistent heuristics the reduced
+    costs are non-negative, so closed nodes are final, and the search may stop as
+    soon as ``top_f + top_r >= mu`` (``mu`` the best meeting cost, ``best[0]``).
+    The side with the smaller frontier expands next. With the zero heuristic this is
+    bidirectional Dijkstra. ``ctr_f[7], ctr_f[8]`` hold the best meeting edge
+    (forward node, reverse node); ``ctr_f[9]`` the peak of both frontiers together.
+    """
+    sr = start // wp
+    sc = start - sr * wp
+    gr = goal // wp
+    gc = goal - gr * wp
+    closed_f = gen_f + np.uint32(1)
+    closed_r = gen_r + np.uint32(1)
+    cap_f = keys_f.shape[0]
+    cap_r = keys_r.shape[0]
+    while True:
+        ctr_f[0] = _clean_top(keys_f, vals_f, ctr_f[0], seen_f, closed_f)
+        ctr_r[0] = _clean_top(keys_r, vals_r, ctr_r[0], seen_r, closed_r)
+        if ctr_f[0] == 0 or ctr_r[0] == 0:
+            return FOUND if best[0] < np.inf else EXHAUSTED
+        if keys_f[0] + keys_r[0] >= best[0]:
+            return FOUND
+        if ctr_f[1] + ctr_r[1] >= stop_at:
+            return PAUSED
+        if ctr_f[0] + 8 > cap_f or ctr_r[0] + 8 > cap_r:
+            return GROW
+        forward = ctr_f[3] <= ctr_r[3]
+        if forward:
+            g, parent, seen, keys, vals, ctr = g_f, parent_f, seen_f, keys_f, vals_f, ctr_f
+            gen, closed = gen_f, closed_f
+            g_o, seen_o, gen_o, closed_o = g_r, seen_r, gen_r, closed_r
+            sign = 1.0
+        else:
+            g, parent, seen, keys, vals, ctr = g_r, parent_r, seen_r, keys_r, vals_r, ctr_r
+            gen, closed = gen_r, closed_r
+            g_o, seen_o, gen_o, closed_o = g_f, seen_f, gen_f, closed_f
+            sign = -1.0
+        cur = vals[0]
+        ctr[0] = heap_pop(keys, vals, ctr[0])
+        seen[cur] = closed
+        ctr[1] += 1
+        ctr[3] -= 1
+        if record:
+            order[ctr_f[5]] = cur
+            ctr_f[5] += 1
+        m = mask[cur]
+        gcur = g[cur]
+        for k in range(8):
+            if not (m >> k) & 1:
+                continue
+            nb = cur + DR[k] * wp + DC[k]
+            step = _step_cost(cur, nb, k, cost, has_cost, diag)
+            so = seen_o[nb]
+            if so == gen_o or so == closed_o:
+                total = gcur + step + g_o[nb]
+                if total < best[0]:
+                    best[0] = total
+                    if forward:
+                        ctr_f[7] = cur
+                        ctr_f[8] = nb
+                    else:
+                        ctr_f[7] = nb
+                        ctr_f[8] = cur
+            s = seen[nb]
+            if s == closed:
+                continue
+            ng = gcur + step
+            if s == gen:
+                if ng >= g[nb]:
+                    continue
+            else:
+                seen[nb] = gen
+                ctr[3] += 1
+                if ctr[3] > ctr[4]:
+                    ctr[4] = ctr[3]
+                if ctr_f[3] + ctr_r[3] > ctr_f[9]:
+                    ctr_f[9] = ctr_f[3] + ctr_r[3]
+            g[nb] = ng
+            parent[nb] = cur
+            key = ng
+            if hkind != H_ZERO:
+                p = 0.5 * (
+                    _h_at(nb, wp, gr, gc, hkind, diag_k) - _h_at(nb, wp, sr, sc, hkind, diag_k)
+                )
+                key += sign * p
+            ctr[0] = heap_push(keys, vals, ctr[0], key, nb)
+            ctr[2] += 1
+
+
+@njit(**_C)
+def trace_parents(parent, node, out):  # pragma: no cover - compiled
+    """Write the chain ``node, parent[node], ...`` (until -1) into ``out``; returns its length."""
+    n = 0
+    while node >= 0:
+        out[n] = node
+        n += 1
+        node = parent[node]
+    return n

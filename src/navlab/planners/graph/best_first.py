@@ -1,0 +1,255 @@
+"""Dijkstra, greedy best-first, A* and weighted A*: one best-first search.
+
+All four expand the frontier node of least ``f = wg * g + wh * h``, where ``g`` is the
+cost from the start and ``h`` the heuristic estimate to the goal:
+
+==================  ======  ======  =====================================
+planner             ``wg``  ``wh``  guarantee
+==================  ======  ======  =====================================
+Dijkstra            1       0       optimal
+A*                  1       1       optimal when ``h`` is admissible
+weighted A*         1       w       cost within ``w`` times the optimum
+greedy best-first   0       1       none (usually few expansions)
+==================  ======  ======  =====================================
+
+That is how the lecture notes present them (Dijkstra is A* with ``h = 0``; greedy is A*
+without ``g``), and it is literally how they run here: one compiled kernel,
+:func:`navlab.planners.graph._core.best_first`, with different weights.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+
+from navlab.core.budget import Budget
+from navlab.core.errors import InvalidOption
+from navlab.core.problem import Problem
+from navlab.core.result import PlanResult, PlanStatus
+from navlab.planners.graph import _core
+from navlab.planners.graph._common import (
+    SearchRun,
+    drive,
+    ensure_compiled,
+    trace,
+    trivial_result,
+)
+from navlab.planners.graph.heuristics import diag_coefficient, heuristic_code, is_admissible
+from navlab.planners.graph.space import grid_graph
+from navlab.planners.registry import PlannerSpec, register
+
+__all__ = ["astar", "best_first_search", "dijkstra", "greedy"]
+
+
+def check_weight(weight: Any) -> float:
+    """Validate an A* weight (a finite number >= 1)."""
+    try:
+        w = float(weight)
+    except (TypeError, ValueError):
+        raise InvalidOption(f"weight must be a number >= 1, got {weight!r}") from None
+    if isinstance(weight, bool) or not math.isfinite(w) or w < 1:
+        raise InvalidOption(f"weight must be a number >= 1, got {weight!r}")
+    return w
+
+
+def admissibility_note(heuristic: str, problem: Problem) -> tuple[bool, tuple[str, ...]]:
+    """Whether ``heuristic`` is admissible here, and the warning to attach if not."""
+    ok = is_admissible(heuristic, problem.moves)
+    if ok:
+        return True, ()
+    return False, (
+        f"heuristic {heuristic!r} is not admissible with {problem.moves.describe()}: "
+        "it can overestimate, so the path may not be optimal",
+    )
+
+
+def best_first_search(
+    problem: Problem,
+    *,
+    wg: float,
+    wh: float,
+    heuristic: str = "octile",
+    algorithm: str = "best_first",
+    budget: Budget | None = None,
+    record: bool = False,
+    options: Mapping[str, Any] | None = None,
+    optimal: bool = False,
+    notes: tuple[str, ...] = (),
+) -> PlanResult:
+    """Best-first search on ``f = wg * g + wh * h``; the engine of the four planners.
+
+    Parameters
+    ----------
+    problem : Problem
+        Map, endpoints and move model.
+    wg, wh : float
+        Weights on the cost so far and on the heuristic.
+    heuristic : str
+        One of :data:`navlab.planners.graph.heuristics.HEURISTICS`.
+    algorithm : str
+        Name reported in the result.
+    budget : Budget, optional
+        Expansion / time / cancel limits.
+    record : bool
+        Keep the expansion order in the result.
+    options, optimal, notes
+        Passed through to the result.
+
+    Returns
+    -------
+    PlanResult
+    """
+    hkind = heuristic_code(heuristic)
+    ensure_compiled("best_first", lambda p: best_first_search(p, wg=1.0, wh=1.0))
+    graph = grid_graph(problem.grid, problem.moves)
+    admissible = is_admissible(heuristic, problem.moves) if wh != 0 else None
+    meta: dict[str, Any] = {
+        "options": dict(options or {}),
+        "heuristic_admissible": admissible,
+        "optimal": optimal,
+        "notes": notes,
+    }
+    if problem.start == problem.goal:
+        return trivial_result(algorithm, problem, graph, record=record, **meta)
+    s, t = graph.index(problem.start), graph.index(problem.goal)
+    diag_k = diag_coefficient(problem.moves)
+    run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
+    with graph.workspaces(1) as (ws,):
+        gen = ws.next_generation()
+        ctr = np.zeros(16, dtype=np.int64)
+        ws.g[s] = 0.0
+        ws.parent[s] = -1
+        ws.seen[s] = gen
+        wr, wc = divmod(t, graph.wp)
+        sr, sc = divmod(s, graph.wp)
+        h0 = float(_core.heuristic(hkind, abs(sr - wr), abs(sc - wc), diag_k))
+        ws.keys[0], ws.vals[0] = wh * h0, s
+        ctr[0], ctr[2], ctr[3], ctr[4] = 1, 1, 1, 1
+
+        def step(stop_at: int) -> int:
+            return int(
+                _core.best_first(
+                    graph.mask, graph.cost, graph.has_cost, graph.wp,
+                    problem.moves.diagonal_cost, t,
+                    ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ctr,
+                    float(wg), float(wh), hkind, diag_k, stop_at, run.order, record,
+                )
+            )
+
+        status = drive(run.clock, lambda: int(ctr[1]), step, ws.grow_heap)
+        path = None
+        if status is PlanStatus.FOUND:
+            path = trace(ws.parent, t, np.empty(int(ctr[1]) + 2, dtype=np.int32))
+        return run.result(
+            status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
+            max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
+        )
+
+
+def dijkstra(
+    problem: Problem, *, budget: Budget | None = None, record: bool = False
+) -> PlanResult:
+    """Dijkstra's algorithm: best-first on ``g`` alone; always optimal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab import GridMap, Problem
+    >>> grid = GridMap.from_occupancy(np.zeros((3, 3), bool))
+    >>> r = dijkstra(Problem(grid, (0, 0), (2, 2)))
+    >>> r.found, round(r.cost, 4), r.path.tolist()
+    (True, 2.8284, [[0, 0], [1, 1], [2, 2]])
+    """
+    return best_first_search(
+        problem, wg=1.0, wh=0.0, heuristic="zero", algorithm="dijkstra",
+        budget=budget, record=record, optimal=True,
+    )
+
+
+def astar(
+    problem: Problem,
+    *,
+    heuristic: str = "octile",
+    weight: float = 1.0,
+    budget: Budget | None = None,
+    record: bool = False,
+) -> PlanResult:
+    """A* (``weight = 1``) or weighted A* (``weight = w > 1``: cost at most ``w`` x optimal).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab import GridMap, Problem
+    >>> occ = np.zeros((5, 5), bool); occ[1:4, 2] = True
+    >>> r = astar(Problem(GridMap.from_occupancy(occ), (0, 2), (4, 2)))
+    >>> round(r.cost, 4), r.steps
+    (5.6569, 4)
+    >>> astar(Problem(GridMap.from_occupancy(occ), (0, 2), (4, 2)), weight=0.5)
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.InvalidOption: weight must be a number >= 1, got 0.5
+    """
+    w = check_weight(weight)
+    admissible, notes = admissibility_note(heuristic, problem)
+    if w > 1:
+        notes += (f"weighted A* (w={w:g}): cost within {w:g} x optimal"
+                  + ("" if admissible else " only for an admissible heuristic"),)
+    return best_first_search(
+        problem, wg=1.0, wh=w, heuristic=heuristic, algorithm="astar", budget=budget,
+        record=record, options={"heuristic": heuristic, "weight": w},
+        optimal=admissible and w == 1.0, notes=notes,
+    )
+
+
+def greedy(
+    problem: Problem,
+    *,
+    heuristic: str = "octile",
+    budget: Budget | None = None,
+    record: bool = False,
+) -> PlanResult:
+    """Greedy best-first search: best-first on ``h`` alone; fast, not optimal.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab import GridMap, Problem
+    >>> grid = GridMap.from_occupancy(np.zeros((1, 6), bool))
+    >>> greedy(Problem(grid, (0, 0), (5, 0))).expanded    # straight at the goal
+    6
+    """
+    heuristic_code(heuristic)
+    return best_first_search(
+        problem, wg=0.0, wh=1.0, heuristic=heuristic, algorithm="greedy", budget=budget,
+        record=record, options={"heuristic": heuristic}, optimal=False,
+    )
+
+
+def _astar_optimal(problem: Problem, options: Mapping[str, Any]) -> bool:
+    return bool(
+        is_admissible(options.get("heuristic", "octile"), problem.moves)
+        and float(options.get("weight", 1.0)) == 1.0
+    )
+
+
+register(PlannerSpec(
+    name="dijkstra", func=dijkstra, family="graph", complete=True,
+    summary="Dijkstra: uniform-cost search, best-first on g",
+    optimality="always", is_optimal=lambda p, o: True,
+))
+register(PlannerSpec(
+    name="greedy", func=greedy, family="graph", complete=True,
+    summary="greedy best-first: best-first on h",
+    optimality="never", is_optimal=lambda p, o: False,
+    options={"heuristic": "octile"},
+))
+register(PlannerSpec(
+    name="astar", func=astar, family="graph", complete=True,
+    summary="A*: best-first on g + w*h (weighted A* for w > 1)",
+    optimality="with an admissible heuristic and weight 1",
+    is_optimal=_astar_optimal,
+    options={"heuristic": "octile", "weight": 1.0},
+))

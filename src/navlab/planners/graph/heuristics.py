@@ -1,0 +1,88 @@
+"""Grid distance heuristics and when each one is admissible.
+
+For offsets ``dx, dy`` between a cell and the goal:
+
+=========  ==============================================  ==========================
+name       value                                           admissible when
+=========  ==============================================  ==========================
+zero       0                                               always (Dijkstra)
+manhattan  dx + dy                                         4-connected, or diagonal >= 2
+chebyshev  max(dx, dy)                                     always (diagonal >= 1)
+octile     dx + dy + (min(d, 2) - 2) min(dx, dy)           always: the exact 8-connected
+                                                           free-space distance
+euclidean  sqrt(dx^2 + dy^2)                               4-connected, or diagonal >= sqrt 2
+=========  ==============================================  ==========================
+
+``d`` is the diagonal step cost. With ``d = sqrt 2`` octile is the familiar
+``max + (sqrt 2 - 1) min``; with ``d = 1`` it equals chebyshev. Cell costs are at
+least 1 and so never break admissibility. All five are consistent whenever they are
+admissible here (they are the free-space distance of a move set that contains ours,
+or a norm bounded by it), so A* never needs to reopen a closed node.
+"""
+
+from __future__ import annotations
+
+import math
+
+from navlab.core.errors import InvalidOption
+from navlab.core.problem import SQRT2, MoveModel
+from navlab.planners.graph import _core
+
+__all__ = ["HEURISTICS", "diag_coefficient", "heuristic_code", "heuristic_distance", "is_admissible"]
+
+HEURISTICS: dict[str, int] = {
+    "zero": _core.H_ZERO,
+    "manhattan": _core.H_MANHATTAN,
+    "chebyshev": _core.H_CHEBYSHEV,
+    "octile": _core.H_OCTILE,
+    "euclidean": _core.H_EUCLIDEAN,
+}
+
+
+def heuristic_code(name: str) -> int:
+    """The kernel code of a heuristic name; :class:`InvalidOption` for unknown names."""
+    try:
+        return HEURISTICS[name]
+    except KeyError:
+        raise InvalidOption(
+            f"unknown heuristic {name!r}; choose one of {', '.join(HEURISTICS)}"
+        ) from None
+
+
+def diag_coefficient(moves: MoveModel) -> float:
+    """The ``min(d, 2) - 2`` coefficient of octile for this move model."""
+    return min(moves.diagonal_cost, 2.0) - 2.0
+
+
+def heuristic_distance(name: str, dx: int, dy: int, moves: MoveModel = MoveModel()) -> float:
+    """Python value of a heuristic (the compiled kernels use the same formula).
+
+    Examples
+    --------
+    >>> round(heuristic_distance("octile", 3, 1), 6)   # 2 straight + 1 diagonal
+    3.414214
+    >>> heuristic_distance("octile", 3, 1, MoveModel(diagonal_cost=1.0))
+    3.0
+    """
+    return float(_core.heuristic(heuristic_code(name), abs(dy), abs(dx), diag_coefficient(moves)))
+
+
+def is_admissible(name: str, moves: MoveModel) -> bool:
+    """Whether heuristic ``name`` never overestimates the cost under ``moves``.
+
+    Examples
+    --------
+    >>> is_admissible("manhattan", MoveModel(connectivity=8))
+    False
+    >>> is_admissible("euclidean", MoveModel(diagonal_cost=1.0))
+    False
+    >>> is_admissible("octile", MoveModel(diagonal_cost=1.0))
+    True
+    """
+    heuristic_code(name)
+    d = moves.diagonal_cost
+    if name in ("zero", "chebyshev", "octile"):
+        return True
+    if name == "manhattan":
+        return moves.connectivity == 4 or d >= 2.0
+    return moves.connectivity == 4 or d >= SQRT2 - 1e-12 or math.isclose(d, SQRT2)

@@ -1,0 +1,163 @@
+"""The grid as a search graph: padded flat arrays, move masks, reusable buffers.
+
+A :class:`GridGraph` is built once per map and move model (and cached on the map,
+which is immutable, so the cache cannot go stale). It owns the per-query work
+buffers, reused through generation stamps, so repeated queries on one map allocate
+nothing proportional to the map.
+"""
+
+from __future__ import annotations
+
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navlab.core.grid import GridMap
+from navlab.core.problem import MoveModel
+from navlab.planners.graph import _core
+
+__all__ = ["GridGraph", "Workspace", "grid_graph", "move_masks"]
+
+
+def move_masks(free: NDArray[np.bool_], moves: MoveModel) -> NDArray[np.uint8]:
+    """Per-cell bit masks of legal moves on a padded free-space array.
+
+    Parameters
+    ----------
+    free : ndarray of bool, shape (H + 2, W + 2)
+        Free cells, with a blocked one-cell border.
+    moves : MoveModel
+        Connectivity and corner rule.
+
+    Returns
+    -------
+    ndarray of uint8, same shape
+        Bit ``k`` set where direction ``k`` (``_core.DR[k], _core.DC[k]``) is legal.
+    """
+    hp, wp = free.shape
+    mask = np.zeros((hp, wp), dtype=np.uint8)
+    inner = free[1:-1, 1:-1]
+    ndir = 4 if moves.connectivity == 4 else 8
+    for k in range(ndir):
+        dr, dc = int(_core.DR[k]), int(_core.DC[k])
+        ok = inner & free[1 + dr : hp - 1 + dr, 1 + dc : wp - 1 + dc]
+        if k >= 4 and not moves.corner_cutting:
+            ok &= free[1 + dr : hp - 1 + dr, 1:-1] & free[1:-1, 1 + dc : wp - 1 + dc]
+        mask[1:-1, 1:-1] |= ok.astype(np.uint8) << np.uint8(k)
+    return mask
+
+
+class Workspace:
+    """Per-query buffers for one search direction, reused across queries."""
+
+    def __init__(self, n: int):
+        self.g = np.empty(n, dtype=np.float64)
+        self.parent = np.empty(n, dtype=np.int32)
+        self.seen = np.zeros(n, dtype=np.uint32)
+        self.keys = np.empty(1024, dtype=np.float64)
+        self.vals = np.empty(1024, dtype=np.int32)
+        self.gen = np.uint32(0)
+        self._queue: NDArray[np.int32] | None = None
+
+    def queue(self) -> NDArray[np.int32]:
+        """An int32 buffer with one slot per cell (the BFS queue), allocated once."""
+        if self._queue is None:
+            self._queue = np.empty(self.g.shape[0], dtype=np.int32)
+        return self._queue
+
+    def next_generation(self) -> np.uint32:
+        """Advance the stamp (by 2: 'seen' and 'closed'); clear on wrap-around."""
+        if int(self.gen) >= 0xFFFFFFF0:
+            self.seen[:] = 0
+            self.gen = np.uint32(0)
+        self.gen = np.uint32(int(self.gen) + 2)
+        return self.gen
+
+    def grow_heap(self) -> None:
+        """Double the heap (or stack) capacity, keeping its contents."""
+        n = self.keys.shape[0] * 2
+        self.keys = np.resize(self.keys, n)
+        self.vals = np.resize(self.vals, n)
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes held by this workspace."""
+        q = 0 if self._queue is None else self._queue.nbytes
+        return (
+            self.g.nbytes + self.parent.nbytes + self.seen.nbytes
+            + self.keys.nbytes + self.vals.nbytes + q
+        )
+
+
+class GridGraph:
+    """A GridMap under a MoveModel, laid out for the compiled kernels.
+
+    Attributes
+    ----------
+    wp : int
+        Padded width (``width + 2``).
+    mask : ndarray of uint8, shape (N,)
+        Legal-move bits per padded cell.
+    cost : ndarray of float64
+        Padded per-cell cost (length 1 when the map has none).
+    """
+
+    def __init__(self, grid: GridMap, moves: MoveModel):
+        self.grid = grid
+        self.moves = moves
+        h, w = grid.shape
+        self.hp, self.wp = h + 2, w + 2
+        free = np.zeros((self.hp, self.wp), dtype=bool)
+        free[1:-1, 1:-1] = ~grid.occupancy
+        self.mask = move_masks(free, moves).ravel()
+        self.has_cost = grid.cost is not None
+        if grid.cost is not None:
+            c = np.ones((self.hp, self.wp), dtype=np.float64)
+            c[1:-1, 1:-1] = np.where(grid.occupancy, 1.0, grid.cost)
+            self.cost = c.ravel()
+        else:
+            self.cost = np.ones(1, dtype=np.float64)
+        self.n = self.hp * self.wp
+        self._spare: list[Workspace] = []
+        self._lock = threading.Lock()
+
+    def index(self, cell: tuple[int, int]) -> int:
+        """Padded flat index of cell ``(x, y)``."""
+        return (cell[1] + 1) * self.wp + cell[0] + 1
+
+    def cells(self, idx: NDArray[np.integer]) -> NDArray[np.int64]:
+        """Cells ``(x, y)`` of padded flat indices, shape (n, 2)."""
+        idx = np.asarray(idx, dtype=np.int64)
+        r, c = np.divmod(idx, self.wp)
+        return np.stack([c - 1, r - 1], axis=-1)
+
+    @contextmanager
+    def workspaces(self, count: int = 1) -> Iterator[list[Workspace]]:
+        """Borrow ``count`` workspaces for one query (thread-safe; reused afterwards)."""
+        with self._lock:
+            got = [self._spare.pop() for _ in range(min(count, len(self._spare)))]
+        while len(got) < count:
+            got.append(Workspace(self.n))
+        try:
+            yield got
+        finally:
+            with self._lock:
+                self._spare.extend(got)
+
+    @property
+    def nbytes(self) -> int:
+        """Bytes of the graph structure plus its idle workspaces."""
+        return self.mask.nbytes + self.cost.nbytes + sum(w.nbytes for w in self._spare)
+
+
+def grid_graph(grid: GridMap, moves: MoveModel) -> GridGraph:
+    """The cached :class:`GridGraph` of ``grid`` under ``moves`` (built on first use)."""
+    key = ("grid_graph", moves)
+    g = grid._cache.get(key)
+    if g is None:
+        g = GridGraph(grid, moves)
+        grid._cache[key] = g
+    return g

@@ -1,0 +1,141 @@
+"""The one list of planners.
+
+Every planner registers a :class:`PlannerSpec` under its command-line name, with what
+it declares: its family, whether it is complete, when it guarantees an optimal cost,
+and which options it takes (with defaults). The command line, ``compare``, the tests
+and the benchmarks all iterate over this registry, so a planner is tested and
+compared the day it is registered.
+"""
+
+from __future__ import annotations
+
+import importlib
+
+from collections.abc import Callable, Iterator, Mapping
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import Any, Protocol
+
+from navlab.core.budget import Budget
+from navlab.core.errors import UnknownAlgorithm
+from navlab.core.problem import Problem
+from navlab.core.result import PlanResult
+
+__all__ = ["PlannerFunc", "PlannerSpec", "get", "names", "register", "specs"]
+
+
+class PlannerFunc(Protocol):
+    """The one entry point every planner has."""
+
+    def __call__(
+        self, problem: Problem, *, budget: Budget | None = ..., record: bool = ..., **options: Any
+    ) -> PlanResult:
+        """Solve ``problem``; options are the planner's declared ones."""
+        ...
+
+
+@dataclass(frozen=True)
+class PlannerSpec:
+    """What a planner declares about itself.
+
+    Attributes
+    ----------
+    name : str
+        Registry and command-line name.
+    func : callable
+        ``func(problem, *, budget=None, record=False, **options) -> PlanResult``.
+    summary : str
+        One line for listings.
+    family : str
+        ``"graph"`` for the grid graph searches (later: ``"incremental"``,
+        ``"sampling"``, ``"field"``, ...).
+    complete : bool
+        Finds a path whenever one exists (given an unlimited budget).
+    optimality : str
+        When the cost is guaranteed optimal, in words.
+    is_optimal : callable
+        ``is_optimal(problem, options) -> bool``, the same rule as code.
+    options : mapping
+        Option names the planner takes, with their defaults.
+    """
+
+    name: str
+    func: PlannerFunc
+    summary: str
+    family: str
+    complete: bool
+    optimality: str
+    is_optimal: Callable[[Problem, Mapping[str, Any]], bool]
+    options: Mapping[str, Any] = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
+
+    @property
+    def claims_optimal(self) -> bool:
+        """Whether the planner is optimal under at least some options."""
+        return self.optimality != "never"
+
+
+_REGISTRY: dict[str, PlannerSpec] = {}
+
+
+def register(spec: PlannerSpec) -> PlannerSpec:
+    """Add a planner; its name must be new."""
+    if spec.name in _REGISTRY:
+        raise ValueError(f"planner {spec.name!r} is already registered")
+    _REGISTRY[spec.name] = spec
+    return spec
+
+
+_BUILTIN = (
+    "navlab.planners.graph.uninformed",
+    "navlab.planners.graph.best_first",
+    "navlab.planners.graph.bidirectional",
+)
+
+
+def _load_builtin() -> None:
+    # Importing a planner module registers its planners; the order here is the
+    # order of listings and comparison tables.
+    for module in _BUILTIN:
+        importlib.import_module(module)
+
+
+def get(name: str) -> PlannerSpec:
+    """The spec registered as ``name``; :class:`UnknownAlgorithm` otherwise.
+
+    Examples
+    --------
+    >>> get("astar").options["heuristic"]
+    'octile'
+    >>> get("a-star")
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.UnknownAlgorithm: unknown algorithm 'a-star'; choose one of bfs, dfs, dijkstra, greedy, astar, bidirectional
+    """
+    _load_builtin()
+    try:
+        return _REGISTRY[name]
+    except KeyError:
+        raise UnknownAlgorithm(
+            f"unknown algorithm {name!r}; choose one of {', '.join(names())}"
+        ) from None
+
+
+def names() -> list[str]:
+    """Registered planner names, in registration order.
+
+    Examples
+    --------
+    >>> names()[:6]
+    ['bfs', 'dfs', 'dijkstra', 'greedy', 'astar', 'bidirectional']
+    """
+    _load_builtin()
+    return list(_REGISTRY)
+
+
+def specs() -> Iterator[PlannerSpec]:
+    """All registered specs, in registration order."""
+    _load_builtin()
+    return iter(list(_REGISTRY.values()))
