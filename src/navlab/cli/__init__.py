@@ -1,0 +1,1 @@
+"""The ``navlab`` command line (a thin layer over the library)."""

@@ -1,0 +1,352 @@
+"""The ``navlab`` command: one sub-command per verb, each a thin layer over the library.
+
+Exit codes: 0 success (a path was found), 1 no path exists, 2 bad input (a one-line
+message on stderr names the file, line or value at fault), 3 the search stopped at
+its budget, 130 interrupted. See :mod:`navlab.core.errors`.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import sys
+from pathlib import Path
+from typing import Any
+
+import click
+
+from navlab.core.errors import (
+    EXIT_BAD_INPUT,
+    EXIT_BUDGET,
+    EXIT_INTERRUPTED,
+    EXIT_NO_PATH,
+    EXIT_OK,
+    InvalidOption,
+    NavlabError,
+)
+from navlab.core.result import PlanResult
+
+CONTEXT = {"help_option_names": ["-h", "--help"], "max_content_width": 100}
+
+
+@click.group(context_settings=CONTEXT)
+@click.version_option(package_name="navlab", prog_name="navlab")
+def app() -> None:
+    """Plan, compare and simulate mobile-robot paths on grid maps.
+
+    Exit codes: 0 success (a path was found), 1 no path exists, 2 bad input,
+    3 the search stopped at its budget, 130 interrupted.
+    """
+
+
+# ---------------------------------------------------------------- shared options
+def map_argument(f: Any) -> Any:
+    """The MAP argument."""
+    return click.argument(
+        "map_file", metavar="MAP", type=click.Path(path_type=Path)
+    )(f)
+
+
+def query_options(f: Any) -> Any:
+    """--start and --goal."""
+    f = click.option("--goal", "-g", required=True, metavar="X,Y",
+                     help="Goal cell X,Y (column,row; 0-based from the top-left).")(f)
+    return click.option("--start", "-s", required=True, metavar="X,Y",
+                        help="Start cell X,Y (column,row; 0-based from the top-left).")(f)
+
+
+def search_options(f: Any) -> Any:
+    """The cost model, heuristic, budget and output options shared by plan and compare."""
+    for opt in reversed([
+        click.option("--heuristic", metavar="NAME", default=None,
+                     help="zero, manhattan, chebyshev, octile (default) or euclidean."),
+        click.option("--weight", type=float, default=None,
+                     help="A* heuristic weight w >= 1 (w > 1: weighted A*)."),
+        click.option("--connectivity", type=int, default=8, show_default=True,
+                     help="4 or 8 neighbours."),
+        click.option("--diagonal-cost", type=float, default=math.sqrt(2.0),
+                     help="Cost of a diagonal step (default sqrt 2; 1 = textbook grids)."),
+        click.option("--corner-cutting/--no-corner-cutting", default=False,
+                     help="Allow diagonal moves past obstacle corners (default: no, "
+                     "the MovingAI rule)."),
+        click.option("--json", "json_out", is_flag=True,
+                     help="Print JSON on stdout instead of text."),
+        click.option("--plot", type=click.Path(path_type=Path), default=None,
+                     metavar="FILE.png", help="Write a picture of the search."),
+        click.option("--max-expansions", type=int, default=None,
+                     help="Stop after this many expansions (exit 3)."),
+        click.option("--time-limit", type=float, default=None,
+                     help="Stop after this many seconds (exit 3)."),
+        click.option("--unknown", type=click.Choice(["blocked", "free"]), default="blocked",
+                     show_default=True, help="ROS maps: what unknown cells are."),
+    ]):
+        f = opt(f)
+    return f
+
+
+def parse_cell(text: str, flag: str) -> tuple[int, int]:
+    """Parse ``"X,Y"`` into a cell; a one-line error names the flag and the value.
+
+    Examples
+    --------
+    >>> parse_cell("3, 4", "--start")
+    (3, 4)
+    >>> parse_cell("3", "--start")
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.InvalidOption: --start: expected X,Y (two integers), got '3'
+    """
+    parts = text.replace(" ", "").split(",")
+    try:
+        if len(parts) != 2:
+            raise ValueError
+        return (int(parts[0]), int(parts[1]))
+    except ValueError:
+        raise InvalidOption(f"{flag}: expected X,Y (two integers), got {text!r}") from None
+
+
+def _load(path: Path, unknown: str) -> Any:
+    from navlab.io import load_map
+
+    return load_map(path, unknown=unknown)
+
+
+def _search_options(
+    heuristic: str | None,
+    weight: float | None,
+    connectivity: int,
+    diagonal_cost: float,
+    corner_cutting: bool,
+) -> dict[str, Any]:
+    opts: dict[str, Any] = {
+        "connectivity": connectivity,
+        "diagonal_cost": diagonal_cost,
+        "corner_cutting": corner_cutting,
+    }
+    if heuristic is not None:
+        opts["heuristic"] = heuristic
+    if weight is not None:
+        opts["weight"] = weight
+    return opts
+
+
+def _budget(max_expansions: int | None, time_limit: float | None) -> Any:
+    from navlab.core.budget import Budget
+
+    if max_expansions is None and time_limit is None:
+        return None
+    return Budget(max_expansions=max_expansions, time_limit=time_limit)
+
+
+def _status_code(results: list[PlanResult]) -> int:
+    if any(r.found for r in results):
+        return EXIT_OK
+    if any(r.status.budget_reached for r in results):
+        return EXIT_BUDGET
+    return EXIT_NO_PATH
+
+
+def _fmt(v: float, digits: int = 4) -> str:
+    return "-" if not math.isfinite(v) else f"{v:.{digits}f}".rstrip("0").rstrip(".")
+
+
+def _echo(text: str = "") -> None:
+    click.echo(text)
+
+
+def _map_dict(grid: Any, path: Path) -> dict[str, Any]:
+    return {"file": str(path), "name": grid.name, "width": grid.width, "height": grid.height}
+
+
+# --------------------------------------------------------------------- commands
+@app.command()
+@map_argument
+@query_options
+@click.option("--algorithm", "-a", default="astar", show_default=True, metavar="NAME",
+              help="Planner name (see 'navlab planners').")
+@search_options
+def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str | None,
+         weight: float | None, connectivity: int, diagonal_cost: float, corner_cutting: bool,
+         json_out: bool, plot: Path | None, max_expansions: int | None,
+         time_limit: float | None, unknown: str) -> int:
+    """Plan one path on MAP and print it.
+
+    Exit 0 when a path was found, 1 when none exists (JSON is still printed), 2 on bad
+    input, 3 when the budget ran out first.
+    """
+    from navlab.planners.api import plan as plan_path
+
+    s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
+    opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting)
+    budget = _budget(max_expansions, time_limit)
+    if plot is not None:
+        _check_plot_path(plot)
+    grid = _load(map_file, unknown)
+    result = plan_path(grid, s, g, algorithm, budget=budget, record=plot is not None, **opts)
+    if plot is not None:
+        from navlab.viz import plot_result
+
+        plot_result(grid, result, plot)
+    if json_out:
+        d = result.to_dict()
+        d["map"] = _map_dict(grid, map_file)
+        _echo(json.dumps(d))
+    else:
+        _print_result(result, grid)
+        if plot is not None:
+            _echo(f"picture: {plot}")
+    return _status_code([result])
+
+
+def _check_plot_path(path: Path) -> None:
+    if path.suffix.lower() not in (".png", ".svg", ".pdf", ".jpg", ".jpeg"):
+        raise InvalidOption(f"--plot {path}: use a .png (or .svg/.pdf/.jpg) file name")
+
+
+def _print_result(r: PlanResult, grid: Any) -> None:
+    head = f"{r.algorithm}: {r.status.value}"
+    _echo(head)
+    if r.found:
+        _echo(f"  cost      {_fmt(r.cost, 6)}")
+        length = _fmt(r.length, 6)
+        if grid.resolution is not None:
+            length += f" cells = {_fmt(r.length * grid.resolution, 4)} m"
+        _echo(f"  length    {length}")
+        _echo(f"  steps     {r.steps}")
+    _echo(f"  expanded  {r.expanded}")
+    _echo(f"  generated {r.generated}")
+    _echo(f"  frontier  {r.max_frontier} (peak)")
+    _echo(f"  time      {_fmt(r.time_ms, 3)} ms")
+    _echo(f"  optimal   {'guaranteed' if r.optimal else 'not guaranteed'}")
+    for note in r.notes:
+        _echo(f"  note: {note}")
+    if r.found:
+        cells = " ".join(f"{x},{y}" for x, y in r.path.tolist())
+        _echo(f"  path      {cells}")
+
+
+@app.command()
+@map_argument
+@query_options
+@click.option("--algorithms", default=None, metavar="A,B,...",
+              help="Comma-separated planner names (default: every registered planner).")
+@search_options
+def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
+            heuristic: str | None, weight: float | None, connectivity: int,
+            diagonal_cost: float, corner_cutting: bool, json_out: bool, plot: Path | None,
+            max_expansions: int | None, time_limit: float | None, unknown: str) -> int:
+    """Run several planners on one problem: a table, and a picture with --plot.
+
+    The picture has one panel per planner: obstacles, the expanded cells shaded by
+    expansion order, and the path. Exit 0 when some planner found a path, 1 when no
+    path exists, 2 on bad input.
+    """
+    from navlab.planners import registry
+    from navlab.planners.api import compare as compare_all
+
+    s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
+    names = None
+    if algorithms is not None:
+        names = [a.strip() for a in algorithms.split(",") if a.strip()]
+        for n in names:
+            registry.get(n)
+    opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting)
+    if plot is not None:
+        _check_plot_path(plot)
+    grid = _load(map_file, unknown)
+    results = compare_all(
+        grid, s, g, names, budget=_budget(max_expansions, time_limit),
+        record=plot is not None, **opts,
+    )
+    if plot is not None:
+        from navlab.viz import plot_comparison
+
+        plot_comparison(grid, results, plot)
+    if json_out:
+        _echo(json.dumps({
+            "map": _map_dict(grid, map_file),
+            "start": list(s),
+            "goal": list(g),
+            "results": [r.to_dict() for r in results],
+        }))
+    else:
+        from navlab.report import comparison_table, print_table
+
+        title = f"{grid.name or map_file.name} {grid.width}x{grid.height}: {s} -> {g}"
+        print_table(comparison_table(results), title=title)
+        for r in results:
+            for note in r.notes:
+                _echo(f"note ({r.algorithm}): {note}")
+        if plot is not None:
+            _echo(f"picture: {plot}")
+    return _status_code(results)
+
+
+@app.command()
+@click.option("--json", "json_out", is_flag=True, help="Print JSON on stdout.")
+def planners(json_out: bool) -> int:
+    """List the registered planners and what each declares."""
+    from navlab.planners import registry
+
+    rows = [
+        {
+            "name": s.name,
+            "family": s.family,
+            "complete": s.complete,
+            "optimal": s.optimality,
+            "options": dict(s.options),
+            "summary": s.summary,
+        }
+        for s in registry.specs()
+    ]
+    if json_out:
+        _echo(json.dumps(rows))
+        return EXIT_OK
+    for r in rows:
+        opts = ", ".join(f"{k}={v}" for k, v in r["options"].items()) or "-"
+        _echo(f"{r['name']:<14} {r['summary']}")
+        _echo(f"{'':<14} optimal: {r['optimal']}; complete: {r['complete']}; options: {opts}")
+    return EXIT_OK
+
+
+@app.command()
+@click.option("--out", "-o", type=click.Path(path_type=Path), default=Path("navlab-demo"),
+              show_default=True, help="Folder for the pictures and the report.")
+def demo(out: Path) -> int:
+    """The main job on built-in data: the comparison study's two scenarios under the
+    study's and MovingAI's cost models, and MovingAI's arena against published optima."""
+    from navlab.demo import run_demo
+
+    run_demo(out, echo=_echo)
+    return EXIT_OK
+
+
+# ------------------------------------------------------------------------ entry
+def main(argv: list[str] | None = None) -> int:
+    """Run the command line; returns (and, as a script, exits with) the exit code."""
+    try:
+        rv = app.main(args=argv, prog_name="navlab", standalone_mode=False)
+    except click.exceptions.Exit as e:
+        return int(e.exit_code)
+    except click.exceptions.Abort:
+        print("navlab: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except click.ClickException as e:
+        ctx = getattr(e, "ctx", None)
+        where = ctx.command_path if ctx is not None else "navlab"
+        print(f"{where}: error: {e.format_message()} (see '{where} --help')", file=sys.stderr)
+        return EXIT_BAD_INPUT
+    except NavlabError as e:
+        print(f"navlab: error: {e}", file=sys.stderr)
+        return e.exit_code
+    except KeyboardInterrupt:
+        print("navlab: interrupted", file=sys.stderr)
+        return EXIT_INTERRUPTED
+    except BrokenPipeError:
+        return EXIT_OK
+    return int(rv) if isinstance(rv, int) else EXIT_OK
+
+
+def run() -> None:  # pragma: no cover - console-script shim
+    """Entry point for ``python -m navlab``."""
+    sys.exit(main())

@@ -1,0 +1,23 @@
+"""Pictures of maps and plan results (matplotlib, no GUI backend needed).
+
+Planners never plot; these functions only read a :class:`~navlab.core.grid.GridMap`
+and :class:`~navlab.core.result.PlanResult` objects.
+"""
+
+from navlab.viz.plot import (
+    draw_map,
+    draw_result,
+    expansion_image,
+    plot_comparison,
+    plot_result,
+    save_figure,
+)
+
+__all__ = [
+    "draw_map",
+    "draw_result",
+    "expansion_image",
+    "plot_comparison",
+    "plot_result",
+    "save_figure",
+]

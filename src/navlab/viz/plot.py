@@ -1,0 +1,575 @@
+"""Pictures of maps and plan results, built on matplotlib's object API.
+
+Every function here only *reads* a :class:`~navlab.core.grid.GridMap` and
+:class:`~navlab.core.result.PlanResult` objects; planners never plot. Figures are
+made with :class:`matplotlib.figure.Figure` directly, so no GUI backend is needed and
+no pyplot state leaks between calls.
+
+Drawing conventions:
+
+* Axes are in cell units with pixel centres at integer coordinates, ``(0, 0)`` the
+  top-left cell (``imshow(origin="upper")``), so the picture looks like the map file.
+* Obstacles are dark, free cells light, a cost layer is a light tint on free cells,
+  unknown cells are a mid grey.
+* Expanded cells are shaded by expansion order (light = early, dark = late) as one
+  RGBA overlay image, never one patch per cell, so 1024x1024 maps draw quickly.
+* The path is a line through cell centres; the start is a green circle and the goal
+  a red star.
+"""
+
+from __future__ import annotations
+
+import os
+import secrets
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from matplotlib import colormaps
+from matplotlib.axes import Axes
+from matplotlib.cm import ScalarMappable
+from matplotlib.colors import ListedColormap, Normalize, to_rgba
+from matplotlib.figure import Figure
+from matplotlib.ticker import MaxNLocator
+from numpy.typing import ArrayLike, NDArray
+
+from navlab.core.errors import InvalidOption
+from navlab.core.grid import GridMap
+from navlab.core.result import PlanResult
+
+__all__ = [
+    "EXPANSION_CMAP",
+    "PATH_COLOR",
+    "draw_map",
+    "draw_result",
+    "expansion_image",
+    "plot_comparison",
+    "plot_result",
+    "save_figure",
+]
+
+#: Default colour of the path line.
+PATH_COLOR = "#ff6a00"
+#: Colours of the map layers.
+FREE_COLOR = "#f7f7f7"
+OBSTACLE_COLOR = "#262626"
+UNKNOWN_COLOR = "#9a9a9a"
+START_COLOR = "#1a9e3a"
+GOAL_COLOR = "#e41a1c"
+GRID_LINE_COLOR = "#c8c8c8"
+#: Sequential colormap for expansion order and the part of it used (early, late).
+EXPANSION_CMAP = "Blues"
+_EXPANSION_RANGE = (0.18, 0.95)
+_EXPANSION_ALPHA = 0.75
+#: Light colormap for the cost layer and the part of it used (cheapest, dearest).
+_COST_CMAP = "YlOrBr"
+_COST_RANGE = (0.0, 0.28)
+#: Maps up to this many cells a side get a cell grid and path markers.
+_SMALL = 40
+
+
+# --------------------------------------------------------------------- helpers
+def _as_cells(cells: ArrayLike | None, what: str) -> NDArray[np.int64]:
+    """Cells as an int64 ``(n, 2)`` array (empty for ``None``)."""
+    if cells is None:
+        return np.zeros((0, 2), dtype=np.int64)
+    a = np.asarray(cells)
+    if a.size == 0:
+        return np.zeros((0, 2), dtype=np.int64)
+    if a.ndim != 2 or a.shape[1] != 2:
+        raise InvalidOption(f"{what} must be an array of (x, y) cells, shape (n, 2); got {a.shape}")
+    return a.astype(np.int64, copy=False)
+
+
+def _is_small(grid: GridMap) -> bool:
+    return max(grid.width, grid.height) <= _SMALL
+
+
+def _expansion_colors(alpha_blend: bool) -> NDArray[np.float64]:
+    """256 RGBA colours of the expansion shading.
+
+    With ``alpha_blend`` the colours are pre-composited over the free-cell colour,
+    which is what the overlay looks like on a free cell (for colorbars).
+    """
+    lo, hi = _EXPANSION_RANGE
+    rgba = np.asarray(colormaps[EXPANSION_CMAP](np.linspace(lo, hi, 256)), dtype=np.float64)
+    if alpha_blend:
+        bg = np.asarray(to_rgba(FREE_COLOR), dtype=np.float64)
+        rgba[:, :3] = _EXPANSION_ALPHA * rgba[:, :3] + (1 - _EXPANSION_ALPHA) * bg[:3]
+        rgba[:, 3] = 1.0
+    else:
+        rgba[:, 3] = _EXPANSION_ALPHA
+    return rgba
+
+
+def _expansion_mappable() -> ScalarMappable:
+    """Return a mappable whose colours match the overlay on free cells (colorbars)."""
+    cmap = ListedColormap(_expansion_colors(alpha_blend=True), name="navlab_expansion")
+    return ScalarMappable(norm=Normalize(0.0, 1.0), cmap=cmap)
+
+
+def _add_expansion_colorbar(fig: Figure, axes: Axes | list[Axes]) -> None:
+    cbar = fig.colorbar(
+        _expansion_mappable(), ax=axes, shrink=0.8, aspect=30, pad=0.02, ticks=[0.0, 1.0]
+    )
+    cbar.ax.set_yticklabels(["first", "last"])
+    cbar.ax.tick_params(labelsize=7)
+    cbar.set_label("expansion order", fontsize=8)
+
+
+def _imshow_kw(grid: GridMap) -> dict[str, Any]:
+    kw: dict[str, Any] = {
+        "origin": "upper",
+        "extent": (-0.5, grid.width - 0.5, grid.height - 0.5, -0.5),
+    }
+    # Nearest keeps cells crisp when each cell is many pixels; large maps keep the
+    # default (anti-aliased) resampling so thin walls do not vanish when shrunk.
+    if max(grid.width, grid.height) <= 256:
+        kw["interpolation"] = "nearest"
+    return kw
+
+
+def _order_count(result: PlanResult) -> int:
+    if result.expanded:
+        return int(result.expanded)
+    order = result.expansion_order
+    return 0 if order is None else len(order)
+
+
+def _default_title(result: PlanResult) -> str:
+    expanded = _order_count(result)
+    if result.found:
+        return (
+            f"{result.algorithm}: cost {result.cost:.2f}, {result.steps} steps, {expanded} expanded"
+        )
+    return f"{result.algorithm}: {result.status.value.replace('_', ' ')}, {expanded} expanded"
+
+
+def _panel_size(grid: GridMap, width: float) -> tuple[float, float]:
+    """Inches of one map panel ``width`` wide, keeping the map's aspect (clamped)."""
+    aspect = grid.height / grid.width
+    aspect = min(max(aspect, 0.35), 2.0)
+    return width, width * aspect
+
+
+def _default_dpi(grid: GridMap) -> float:
+    # Large maps get more pixels so single-cell walls stay visible.
+    return 100.0 if max(grid.width, grid.height) <= 256 else 150.0
+
+
+# --------------------------------------------------------------------- images
+def expansion_image(grid: GridMap, order: ArrayLike | None) -> NDArray[np.float64]:
+    """Each expanded cell's normalised expansion rank, as an image.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map, for its shape.
+    order : array_like of int, shape (k, 2), or None
+        Cells ``(x, y)`` in the order they were expanded
+        (:attr:`PlanResult.expansion_order`). A cell listed more than once (a
+        bidirectional search expands some cells from both sides) keeps its first
+        position.
+
+    Returns
+    -------
+    ndarray of float, shape (H, W)
+        Indexed ``[row, col]``: ``0`` for the first expanded cell, ``1`` for the last,
+        evenly spaced ranks between (over distinct cells), ``NaN`` where nothing was
+        expanded. A single expanded cell gets ``0``.
+
+    Raises
+    ------
+    InvalidOption
+        If ``order`` is not an ``(k, 2)`` array or names a cell off the map.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab.core.grid import GridMap
+    >>> grid = GridMap.from_occupancy(np.zeros((2, 3), dtype=bool))
+    >>> expansion_image(grid, [(0, 0), (1, 0), (0, 0), (2, 1)])
+    array([[0. , 0.5, nan],
+           [nan, nan, 1. ]])
+
+    """
+    img = np.full(grid.shape, np.nan, dtype=np.float64)
+    cells = _as_cells(order, "expansion order")
+    if len(cells) == 0:
+        return img
+    x, y = cells[:, 0], cells[:, 1]
+    off = (x < 0) | (x >= grid.width) | (y < 0) | (y >= grid.height)
+    if off.any():
+        bx, by = cells[int(np.argmax(off))]
+        raise InvalidOption(
+            f"expansion order names cell {bx},{by}, off the {grid.width}x{grid.height} map"
+        )
+    flat = y * grid.width + x
+    _, first = np.unique(flat, return_index=True)
+    first.sort()  # positions of first occurrences, in expansion order
+    n = len(first)
+    ranks = np.arange(n, dtype=np.float64) / (n - 1) if n > 1 else np.zeros(1)
+    img.reshape(-1)[flat[first]] = ranks
+    return img
+
+
+def _map_rgba(grid: GridMap, show_cost: bool) -> NDArray[np.float64]:
+    """Return the map as an RGBA float image ``(H, W, 4)``."""
+    h, w = grid.shape
+    rgba = np.empty((h, w, 4), dtype=np.float64)
+    rgba[...] = to_rgba(FREE_COLOR)
+    free = ~grid.occupancy
+    if show_cost and grid.cost is not None:
+        c = grid.cost
+        finite = free & np.isfinite(c)
+        if finite.any():
+            lo, hi = float(c[finite].min()), float(c[finite].max())
+            if hi > lo:
+                t = np.zeros((h, w))
+                t[finite] = (c[finite] - lo) / (hi - lo)
+                a, b = _COST_RANGE
+                tinted = np.asarray(colormaps[_COST_CMAP](a + (b - a) * t[finite]))
+                rgba[finite] = tinted
+    rgba[grid.occupancy] = to_rgba(OBSTACLE_COLOR)
+    if grid.unknown is not None:
+        rgba[grid.unknown] = to_rgba(UNKNOWN_COLOR)
+    return rgba
+
+
+# --------------------------------------------------------------------- drawing
+def draw_map(ax: Axes, grid: GridMap, *, show_cost: bool = True) -> Axes:
+    """Draw a map on ``ax``: obstacles dark, free cells light.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    grid : GridMap
+        The map.
+    show_cost : bool, default True
+        Tint free cells by the cost layer (light = cheap, darker = dear), if the map
+        has one.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``, in cell units with pixel centres at integer coordinates, equal
+        aspect, ``(0, 0)`` top-left. Maps of at most 40 cells a side get a faint cell
+        grid. Unknown cells (``grid.unknown``) are grey.
+
+    """
+    ax.imshow(_map_rgba(grid, show_cost), **_imshow_kw(grid))
+    w, h = grid.width, grid.height
+    ax.set_xlim(-0.5, w - 0.5)
+    ax.set_ylim(h - 0.5, -0.5)
+    ax.set_aspect("equal")
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=8, integer=True))
+    ax.yaxis.set_major_locator(MaxNLocator(nbins=8, integer=True))
+    ax.tick_params(labelsize=7, length=2, pad=1.5)
+    if _is_small(grid):
+        ax.set_xticks(np.arange(-0.5, w, 1.0), minor=True)
+        ax.set_yticks(np.arange(-0.5, h, 1.0), minor=True)
+        ax.tick_params(which="minor", length=0)
+        ax.grid(which="minor", color=GRID_LINE_COLOR, linewidth=0.5, alpha=0.6)
+        ax.grid(which="major", visible=False)
+        ax.set_axisbelow(False)
+    return ax
+
+
+def draw_result(
+    ax: Axes,
+    grid: GridMap,
+    result: PlanResult,
+    *,
+    show_expanded: bool = True,
+    title: str | None = None,
+    path_color: str = PATH_COLOR,
+) -> Axes:
+    """Draw a map with one plan result on it.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Where to draw.
+    grid : GridMap
+        The map the result was planned on.
+    result : PlanResult
+        What to draw: expanded cells (if recorded), the path (if found), the start
+        and goal.
+    show_expanded : bool, default True
+        Shade expanded cells by expansion order (light = early, dark = late).
+    title : str, optional
+        Panel title; default like ``"astar: cost 23.56, 18 steps, 140 expanded"`` or
+        ``"bfs: no path, 96 expanded"``.
+    path_color : color, default :data:`PATH_COLOR`
+        Colour of the path line.
+
+    Returns
+    -------
+    matplotlib.axes.Axes
+        ``ax``.
+
+    """
+    draw_map(ax, grid)
+    kw = _imshow_kw(grid)
+    if show_expanded and result.expansion_order is not None and len(result.expansion_order):
+        ranks = expansion_image(grid, result.expansion_order)
+        done = ~np.isnan(ranks)
+        overlay = np.zeros((*grid.shape, 4), dtype=np.float64)
+        colors = _expansion_colors(alpha_blend=False)
+        idx = np.rint(ranks[done] * (len(colors) - 1)).astype(np.intp)
+        overlay[done] = colors[idx]
+        ax.imshow(overlay, **kw)
+
+    small = _is_small(grid)
+    path = _as_cells(result.path, "path")
+    if result.found and len(path):
+        ax.plot(
+            path[:, 0],
+            path[:, 1],
+            color=path_color,
+            linewidth=2.5 if small else 1.6,
+            solid_capstyle="round",
+            solid_joinstyle="round",
+            marker="o" if small else None,
+            markersize=3.5,
+            markerfacecolor=path_color,
+            markeredgewidth=0,
+            zorder=3,
+            label="path",
+        )
+    sx, sy = result.start
+    gx, gy = result.goal
+    ax.plot(
+        [sx],
+        [sy],
+        linestyle="none",
+        marker="o",
+        markersize=9,
+        color=START_COLOR,
+        markeredgecolor="black",
+        markeredgewidth=0.8,
+        zorder=4,
+        clip_on=False,
+        label="start",
+    )
+    ax.plot(
+        [gx],
+        [gy],
+        linestyle="none",
+        marker="*",
+        markersize=14,
+        color=GOAL_COLOR,
+        markeredgecolor="black",
+        markeredgewidth=0.8,
+        zorder=4,
+        clip_on=False,
+        label="goal",
+    )
+    # Markers near the border must not change the view.
+    ax.set_xlim(-0.5, grid.width - 0.5)
+    ax.set_ylim(grid.height - 0.5, -0.5)
+    ax.set_title(_default_title(result) if title is None else title, fontsize=9)
+    return ax
+
+
+# --------------------------------------------------------------------- figures
+def plot_result(
+    grid: GridMap,
+    result: PlanResult,
+    path: str | os.PathLike[str] | None = None,
+    *,
+    figsize: tuple[float, float] | None = None,
+    dpi: float | None = None,
+    colorbar: bool = True,
+    **kw: Any,
+) -> Figure:
+    r"""One figure with one panel: the map and a plan result on it.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map.
+    result : PlanResult
+        The result to draw.
+    path : str or PathLike, optional
+        Save the figure there (format from the suffix, e.g. ``.png``), atomically,
+        via :func:`save_figure`.
+    figsize : (float, float), optional
+        Inches; default sized from the map's aspect.
+    dpi : float, optional
+        Dots per inch; default 100, 150 for maps over 256 cells a side.
+    colorbar : bool, default True
+        Add an "expansion order" colorbar when expanded cells are shaded.
+    **kw
+        Passed to :func:`draw_result` (``show_expanded``, ``title``, ``path_color``).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        Not attached to any GUI; ``fig.savefig`` or :func:`save_figure` to write it.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from pathlib import Path
+    >>> import numpy as np
+    >>> from navlab.core.grid import GridMap
+    >>> from navlab.core.result import PlanResult, PlanStatus
+    >>> grid = GridMap.from_occupancy(np.zeros((4, 5), dtype=bool))
+    >>> result = PlanResult("bfs", PlanStatus.FOUND, (0, 0), (3, 0),
+    ...                     path=np.array([(0, 0), (1, 0), (2, 0), (3, 0)]), cost=3.0,
+    ...                     expansion_order=np.array([(0, 0), (1, 0), (0, 1), (2, 0)]))
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     fig = plot_result(grid, result, Path(d) / "bfs.png")
+    ...     (Path(d) / "bfs.png").read_bytes()[:4]
+    b'\x89PNG'
+    >>> fig.axes[0].get_title()
+    'bfs: cost 3.00, 3 steps, 4 expanded'
+
+    """
+    show_expanded = kw.get("show_expanded", True)
+    shaded = show_expanded and result.expansion_order is not None and len(result.expansion_order)
+    with_cbar = bool(colorbar and shaded)
+    if figsize is None:
+        pw, ph = _panel_size(grid, 6.0)
+        figsize = (pw + (1.1 if with_cbar else 0.3), ph + 0.6)
+    fig = Figure(figsize=figsize, dpi=dpi or _default_dpi(grid), layout="constrained")
+    ax = fig.add_subplot()
+    draw_result(ax, grid, result, **kw)
+    if with_cbar:
+        _add_expansion_colorbar(fig, ax)
+    if path is not None:
+        save_figure(fig, path)
+    return fig
+
+
+def plot_comparison(
+    grid: GridMap,
+    results: Sequence[PlanResult],
+    path: str | os.PathLike[str] | None = None,
+    *,
+    ncols: int | None = None,
+    suptitle: str | None = None,
+    show_expanded: bool = True,
+    figsize: tuple[float, float] | None = None,
+    dpi: float | None = None,
+) -> Figure:
+    """One figure, one panel per result on the same map, side by side.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map all results were planned on.
+    results : sequence of PlanResult
+        One panel each, in order, filling rows of ``ncols`` panels.
+    path : str or PathLike, optional
+        Save the figure there, atomically, via :func:`save_figure`.
+    ncols : int, optional
+        Panels per row; default ``min(len(results), 3)``.
+    suptitle : str, optional
+        Figure title; default the map's name and size and the query ``start → goal``
+        (when all results share it).
+    show_expanded : bool, default True
+        Shade expanded cells by expansion order. When any panel is shaded, one
+        figure-level "expansion order" colorbar explains the shading.
+    figsize : (float, float), optional
+        Inches; default sized from the map's aspect and the panel layout.
+    dpi : float, optional
+        Dots per inch; default 100, 150 for maps over 256 cells a side.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        ``fig.axes`` holds the panels in order, then the colorbar axes if any.
+
+    """
+    results = list(results)
+    if not results:
+        raise InvalidOption("plot_comparison needs at least one result")
+    n = len(results)
+    if ncols is None:
+        ncols = min(n, 3)
+    if int(ncols) != ncols or ncols < 1:
+        raise InvalidOption(f"ncols must be a positive integer, got {ncols!r}")
+    ncols = min(int(ncols), n)
+    nrows = -(-n // ncols)
+    shaded = show_expanded and any(
+        r.expansion_order is not None and len(r.expansion_order) for r in results
+    )
+    if figsize is None:
+        pw, ph = _panel_size(grid, 4.2 if ncols <= 3 else 3.4)
+        figsize = (ncols * pw + (1.0 if shaded else 0.3), nrows * (ph + 0.45) + 0.5)
+    fig = Figure(figsize=figsize, dpi=dpi or _default_dpi(grid), layout="constrained")
+    grid_axes = fig.subplots(nrows, ncols, squeeze=False)
+    panels: list[Axes] = []
+    for i, ax in enumerate(grid_axes.ravel()):
+        if i < n:
+            draw_result(ax, grid, results[i], show_expanded=show_expanded)
+            panels.append(ax)
+        else:
+            fig.delaxes(ax)
+    if shaded:
+        _add_expansion_colorbar(fig, panels)
+    if suptitle is None:
+        label = grid.name or "map"
+        suptitle = f"{label} ({grid.width}x{grid.height})"
+        queries = {(tuple(r.start), tuple(r.goal)) for r in results}
+        if len(queries) == 1:
+            ((s, g),) = queries
+            suptitle += f": ({s[0]}, {s[1]}) → ({g[0]}, {g[1]})"
+    fig.suptitle(suptitle, fontsize=11)
+    if path is not None:
+        save_figure(fig, path)
+    return fig
+
+
+# --------------------------------------------------------------------- saving
+def save_figure(fig: Figure, path: str | os.PathLike[str], *, dpi: float | None = None) -> Path:
+    """Write a figure to a file, atomically.
+
+    The figure is written to a temporary file in the same directory (same suffix)
+    and moved over ``path`` with :func:`os.replace`, so an interrupted save never
+    leaves a half-written file. Parent directories are created.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure.
+    path : str or PathLike
+        Target file; the suffix picks the format (``.png``, ``.svg``, ``.pdf``, ...).
+    dpi : float, optional
+        Dots per inch; default the figure's own, so a PNG is
+        ``fig.get_size_inches() * fig.dpi`` pixels.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Raises
+    ------
+    InvalidOption
+        If matplotlib cannot write the suffix's format.
+
+    """
+    target = Path(path)
+    fmt = target.suffix[1:].lower()
+    supported = fig.canvas.get_supported_filetypes()
+    if fmt not in supported:
+        known = ", ".join("." + k for k in sorted(supported))
+        what = f"suffix {target.suffix!r}" if fmt else "no suffix"
+        raise InvalidOption(f"cannot save figure to {target}: {what}; use one of {known}")
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(f".{target.stem}.{secrets.token_hex(4)}.tmp{target.suffix}")
+    # os.open with 0o666 honours the umask, like a normal file creation.
+    fd = os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666)
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, format=fmt, dpi=fig.dpi if dpi is None else dpi)
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return target

@@ -1,0 +1,103 @@
+"""Independent references for the planner tests.
+
+Built here from the occupancy array with plain loops, sharing no code with navlab's
+search graph, so a bug in navlab's move masks or costs cannot hide in both.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import scipy.sparse
+import scipy.sparse.csgraph
+
+STRAIGHT = [(1, 0), (-1, 0), (0, 1), (0, -1)]
+DIAGONAL = [(1, 1), (1, -1), (-1, 1), (-1, -1)]
+
+
+def legal_moves(occ, x, y, connectivity, corner_cutting):
+    """Legal (dx, dy) moves from free cell (x, y), by the rules stated in the issue."""
+    h, w = occ.shape
+
+    def free(cx, cy):
+        return 0 <= cx < w and 0 <= cy < h and not occ[cy, cx]
+
+    out = []
+    for dx, dy in STRAIGHT:
+        if free(x + dx, y + dy):
+            out.append((dx, dy))
+    if connectivity == 8:
+        for dx, dy in DIAGONAL:
+            if not free(x + dx, y + dy):
+                continue
+            if not corner_cutting and not (free(x + dx, y) and free(x, y + dy)):
+                continue
+            out.append((dx, dy))
+    return out
+
+
+def step_cost(cost, a, b, diagonal_cost):
+    """Cost of the move a -> b: length x mean of the two cell costs."""
+    d = diagonal_cost if (a[0] != b[0] and a[1] != b[1]) else 1.0
+    if cost is None:
+        return d
+    return d * 0.5 * (cost[a[1], a[0]] + cost[b[1], b[0]])
+
+
+def csgraph(occ, connectivity=8, diagonal_cost=math.sqrt(2), corner_cutting=False, cost=None,
+            unit=False):
+    """scipy sparse adjacency of the grid graph; node id = y * W + x."""
+    h, w = occ.shape
+    rows, cols, vals = [], [], []
+    for y in range(h):
+        for x in range(w):
+            if occ[y, x]:
+                continue
+            for dx, dy in legal_moves(occ, x, y, connectivity, corner_cutting):
+                rows.append(y * w + x)
+                cols.append((y + dy) * w + x + dx)
+                vals.append(1.0 if unit else step_cost(cost, (x, y), (x + dx, y + dy), diagonal_cost))
+    return scipy.sparse.csr_matrix((vals, (rows, cols)), shape=(h * w, h * w))
+
+
+def distance(occ, start, goal, **kw):
+    """Optimal cost from start to goal (inf if unreachable), by scipy's Dijkstra."""
+    w = occ.shape[1]
+    g = csgraph(occ, **kw)
+    d = scipy.sparse.csgraph.dijkstra(g, directed=True, indices=start[1] * w + start[0])
+    return float(d[goal[1] * w + goal[0]])
+
+
+def assert_valid_path(grid, result, connectivity=8, diagonal_cost=math.sqrt(2),
+                      corner_cutting=False):
+    """A found path is connected, collision-free, corner-safe, and costs the sum of its steps."""
+    occ = grid.occupancy
+    path = np.asarray(result.path)
+    assert path.ndim == 2 and path.shape[1] == 2
+    assert tuple(path[0]) == tuple(result.start)
+    assert tuple(path[-1]) == tuple(result.goal)
+    total = 0.0
+    length = 0.0
+    for a, b in zip(path[:-1], path[1:], strict=True):
+        a, b = (int(a[0]), int(a[1])), (int(b[0]), int(b[1]))
+        assert not occ[a[1], a[0]], f"path enters obstacle {a}"
+        move = (b[0] - a[0], b[1] - a[1])
+        assert move in legal_moves(occ, a[0], a[1], connectivity, corner_cutting), (
+            f"illegal move {a} -> {b}"
+        )
+        total += step_cost(grid.cost, a, b, diagonal_cost)
+        length += math.hypot(*move)
+    assert not occ[path[-1][1], path[-1][0]]
+    assert math.isclose(result.cost, total, rel_tol=1e-9, abs_tol=1e-9), (result.cost, total)
+    assert math.isclose(result.length, length, rel_tol=1e-9, abs_tol=1e-9)
+    assert result.steps == len(path) - 1
+
+
+def random_occupancy(rng, h, w, density):
+    return rng.random((h, w)) < density
+
+
+def free_cells(occ):
+    ys, xs = np.nonzero(~occ)
+    return list(zip(xs.tolist(), ys.tolist(), strict=True))
