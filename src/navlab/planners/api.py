@@ -139,7 +139,7 @@ def compare(
     >>> from navlab import GridMap, compare
     >>> grid = GridMap.from_occupancy(np.zeros((5, 5), bool))
     >>> [(r.algorithm, round(r.cost, 3)) for r in compare(grid, (0, 0), (4, 4))][:3]
-    [('bfs', 5.657), ('dfs', 9.657), ('dijkstra', 5.657)]
+    [('bfs', 5.657), ('dfs', 24.0), ('dijkstra', 5.657)]
     """
     names = list(algorithms) if algorithms is not None else registry.names()
     if not names:

@@ -186,7 +186,7 @@ def astar(
     >>> occ = np.zeros((5, 5), bool); occ[1:4, 2] = True
     >>> r = astar(Problem(GridMap.from_occupancy(occ), (0, 2), (4, 2)))
     >>> round(r.cost, 4), r.steps
-    (5.6569, 4)
+    (6.8284, 6)
     >>> astar(Problem(GridMap.from_occupancy(occ), (0, 2), (4, 2)), weight=0.5)
     Traceback (most recent call last):
     ...

@@ -1,0 +1,223 @@
+"""``navlab demo``: the main job on built-in data.
+
+1. The comparison study's two 10x10 scenarios, each under the study's own cost model
+   (8 neighbours, every move 1, diagonal squeezes allowed) and under MovingAI's
+   (octile, no corner cutting): every registered planner, with the study's reported
+   figures beside ours and, where they differ, the reason, worked out from the map.
+2. MovingAI's arena map: every planner on scenario lines across the buckets, and A*
+   on every line against the published optimal lengths.
+
+Every number printed is computed in this run; nothing is copied from the study except
+the figures shown in its "study" column.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+from navlab.builtin import MOVINGAI_MODEL, STUDY_MODEL, StudyScenario, movingai_arena, study_scenarios
+from navlab.core.grid import GridMap
+from navlab.core.problem import MoveModel
+from navlab.core.result import PlanResult
+from navlab.path.validate import check_path
+from navlab.planners import registry
+from navlab.planners.api import compare
+from navlab.report import format_table
+
+__all__ = ["DemoReport", "explain_study", "run_demo"]
+
+Echo = Callable[[str], None]
+
+
+@dataclass
+class DemoReport:
+    """What the demo computed: text sections and the files it wrote."""
+
+    sections: list[str] = field(default_factory=list)
+    files: list[Path] = field(default_factory=list)
+    arena_matches: tuple[int, int] = (0, 0)
+
+
+def _model_kwargs(m: MoveModel) -> dict[str, object]:
+    return {
+        "connectivity": m.connectivity,
+        "diagonal_cost": m.diagonal_cost,
+        "corner_cutting": m.corner_cutting,
+    }
+
+
+def ascii_map(grid: GridMap, start: tuple[int, int], goal: tuple[int, int]) -> str:
+    """The map as text: ``#`` blocked, ``.`` free, ``S`` start, ``G`` goal."""
+    rows = [["#" if b else "." for b in row] for row in grid.occupancy.tolist()]
+    rows[start[1]][start[0]] = "S"
+    rows[goal[1]][goal[0]] = "G"
+    return "\n".join("    " + " ".join(r) for r in rows)
+
+
+def _table(results: list[PlanResult], reported: dict[str, int] | None) -> str:
+    head = ["planner", "found", "cost", "moves", "expanded", "generated", "frontier",
+            "time ms", "optimal"]
+    if reported is not None:
+        head.append("study")
+    rows = []
+    for r in results:
+        row = [
+            r.algorithm,
+            "yes" if r.found else "no",
+            f"{r.cost:.3f}" if r.found else "-",
+            str(r.steps) if r.found else "-",
+            str(r.expanded),
+            str(r.generated),
+            str(r.max_frontier),
+            f"{r.time_ms:.3f}",
+            "yes" if r.optimal else "no",
+        ]
+        if reported is not None:
+            row.append(str(reported.get(r.algorithm, "")))
+        rows.append(row)
+    return format_table(head, rows)
+
+
+def explain_study(sc: StudyScenario, results: list[PlanResult], model: MoveModel) -> list[str]:
+    """Reasons, worked out from the map, for each study figure that differs from ours."""
+    by_name = {r.algorithm: r for r in results}
+    optimum = min((r.cost for r in results if r.found and r.optimal), default=math.inf)
+    lines: list[str] = []
+    if not math.isfinite(optimum):
+        squeezes = {a: check_path(sc.grid, p, STUDY_MODEL).squeezes
+                    for a, p in sc.reported_paths.items()}
+        lines.append(
+            "no path exists under this model: every planner exhausted the reachable region. "
+            "The study's paths need diagonal moves between two blocked cells ("
+            + ", ".join(f"{a}: {n}" for a, n in squeezes.items())
+            + "), which this model forbids."
+        )
+        return lines
+    if model != STUDY_MODEL:
+        best = next(r for r in results if r.found and r.optimal and r.cost == optimum)
+        lines.append(
+            f"the optimum under this model costs {optimum:.4f} over {best.steps} moves; the "
+            "study's figures count moves under its own model, so they are not comparable here."
+        )
+        for alg, listed in sc.reported_paths.items():
+            chk = check_path(sc.grid, listed, model)
+            if chk.valid:
+                lines.append(f"the study's {alg} path ({chk.steps} moves) is valid here and "
+                             f"costs {chk.cost:.4f}.")
+            else:
+                lines.append(f"the study's {alg} path ({chk.steps} moves) is not a path under "
+                             f"this model: {chk.corner_cuts} of its diagonal moves cut a "
+                             f"corner ({chk.squeezes} pass between two blocked cells).")
+        return lines
+    for alg, reported in sc.reported_steps.items():
+        ours = by_name.get(alg)
+        if ours is None or not ours.found:
+            continue
+        listed = sc.reported_paths.get(alg)
+        listed_txt = ""
+        if listed is not None:
+            chk = check_path(sc.grid, listed, model)
+            state = "valid" if chk.valid else "invalid (" + "; ".join(chk.problems) + ")"
+            listed_txt = f"; the path in its text has {chk.steps} moves and is {state}"
+        if ours.steps == reported:
+            lines.append(f"{alg}: {ours.steps} moves, as the study reports{listed_txt}.")
+            continue
+        if ours.optimal:
+            lines.append(
+                f"{alg}: the study reports {reported} moves, but under this model the optimum "
+                f"is {optimum:g} (every optimal planner here agrees, and the tests check "
+                f"them against scipy's Dijkstra): {reported} cannot come from a correct "
+                f"{alg}{listed_txt}."
+            )
+        else:
+            lines.append(
+                f"{alg}: the study reports {reported} moves, navlab's {alg} takes {ours.steps}. "
+                f"{alg} guarantees no optimum, and which of several cells with equal "
+                f"heuristic it takes first (tie-breaking, neighbour order) changes its path"
+                f"{listed_txt}."
+            )
+    if sc.note:
+        lines.append(f"the study itself is inconsistent here: {sc.note}.")
+    return lines
+
+
+def _save(fig_fn: Callable[[Path], object], path: Path, report: DemoReport) -> None:
+    fig_fn(path)
+    report.files.append(path)
+
+
+def run_demo(out: Path, echo: Echo = print) -> DemoReport:
+    """Run the demo, print its tables, and write pictures and ``report.md`` into ``out``."""
+    from navlab.io._common import atomic_write
+    from navlab.viz import plot_comparison
+
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    report = DemoReport()
+    names = registry.names()
+
+    def say(text: str = "") -> None:
+        echo(text)
+        report.sections.append(text)
+
+    say(f"navlab demo: {len(names)} planners from the registry ({', '.join(names)})")
+    say()
+    models = [
+        ("the study's model", "study", STUDY_MODEL),
+        ("MovingAI's model", "movingai", MOVINGAI_MODEL),
+    ]
+    for sc in study_scenarios():
+        say(f"== {sc.name}: 10x10, start {sc.start}, goal {sc.goal} "
+            "(navlab cells: x = column, y = row from the top)")
+        say(ascii_map(sc.grid, sc.start, sc.goal))
+        for label, slug, model in models:
+            results = compare(sc.grid, sc.start, sc.goal, names, record=True,
+                              **_model_kwargs(model))
+            say()
+            say(f"-- under {label}: {model.describe()}")
+            say(_table(results, sc.reported_steps if slug == "study" else None))
+            for line in explain_study(sc, results, model):
+                say(f"   * {line}")
+            png = out / f"{sc.name}-{slug}-model.png"
+            _save(lambda p, r=results, m=model, n=sc.name: plot_comparison(
+                sc.grid, r, p, suptitle=f"{n}, {m.describe()}"), png, report)
+        say()
+
+    grid, scen = movingai_arena()
+    say(f"== MovingAI arena.map ({grid.width}x{grid.height}), {len(scen)} published problems")
+    picks = [s for s in scen if s.bucket in (3, 6, 9, 12)]
+    picks = [next(s for s in picks if s.bucket == b) for b in (3, 6, 9, 12)]
+    head = ["line", "planner", "optimal (published)", "cost", "moves", "expanded", "time ms",
+            "matches"]
+    rows = []
+    for s in picks:
+        for r in compare(grid, s.start, s.goal, names):
+            match = abs(r.cost - s.optimal) <= 1e-4 * max(1.0, s.optimal)
+            rows.append([str(s.line), r.algorithm, f"{s.optimal:.4f}", f"{r.cost:.4f}",
+                         str(r.steps), str(r.expanded), f"{r.time_ms:.3f}",
+                         "yes" if match else ("no" if r.optimal else "-")])
+    say(format_table(head, rows))
+    ok = 0
+    for s in scen:
+        r = compare(grid, s.start, s.goal, ["astar"])[0]
+        ok += abs(r.cost - s.optimal) <= 1e-4 * max(1.0, s.optimal)
+    report.arena_matches = (ok, len(scen))
+    say(f"A* (octile, no corner cutting) matches the published optimum on {ok} of "
+        f"{len(scen)} arena problems.")
+    longest = picks[-1]
+    results = compare(grid, longest.start, longest.goal, names, record=True)
+    png = out / "movingai-arena.png"
+    _save(lambda p: plot_comparison(
+        grid, results, p, suptitle=f"arena.map line {longest.line}: "
+        f"{longest.start} -> {longest.goal}, published optimum {longest.optimal:.4f}"),
+        png, report)
+    say()
+    md = out / "report.md"
+    text = "# navlab demo\n\n```\n" + "\n".join(report.sections) + "\n```\n"
+    atomic_write({md: text.encode()})
+    report.files.append(md)
+    say("wrote: " + ", ".join(str(p) for p in report.files))
+    return report
