@@ -1,0 +1,83 @@
+"""A* (and the other optimal planners) against MovingAI's published optimal lengths."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from navlab import load_map, plan, read_scenarios, registry
+from navlab.builtin import data_path
+from navlab.io import scenario_map_path
+
+SCEN_FILES = [
+    "arena.map.scen", "brc000d.map.scen", "den312d.map.scen", "den312d-random-1.scen",
+    "orz900d.map.scen", "maze512-1-9.map.scen", "random512-40-5.map.scen",
+    "64room_005.map.scen", "Berlin_0_256.map.scen", "random-32-32-20-random-1.scen",
+    "room-32-32-4-random-1.scen", "maze-32-32-2-even-1.scen",
+]
+
+
+def _close(cost: float, optimal: float) -> bool:
+    return abs(cost - optimal) <= 1e-4 * max(1.0, optimal)
+
+
+def _mismatches(scen_path: Path, algorithm: str, lines=None):
+    scen = read_scenarios(scen_path)
+    grid = load_map(scenario_map_path(scen_path, scen[0]))
+    rows = scen if lines is None else [scen[i] for i in lines]
+    bad = []
+    for s in rows:
+        r = plan(grid, s.start, s.goal, algorithm=algorithm)
+        if not (r.found and _close(r.cost, s.optimal)):
+            bad.append((s.line, s.optimal, r.cost))
+    return len(rows), bad
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", SCEN_FILES)
+def test_astar_reproduces_every_published_optimum(movingai_dir, name):
+    n, bad = _mismatches(movingai_dir / name, "astar")
+    assert n > 0 and not bad, f"{len(bad)} of {n} lines differ, first: {bad[:5]}"
+
+
+@pytest.mark.parametrize("algorithm", [s.name for s in registry.specs()])
+@pytest.mark.parametrize("name", ["den312d.map.scen", "Berlin_0_256.map.scen",
+                                  "random512-40-5.map.scen", "maze512-1-9.map.scen"])
+def test_every_optimal_planner_on_a_sample(movingai_dir, name, algorithm):
+    """Each planner that claims optimality under MovingAI's model, on 40 seeded lines."""
+    from navlab import MoveModel, Problem
+
+    spec = registry.get(algorithm)
+    scen = read_scenarios(movingai_dir / name)
+    grid = load_map(scenario_map_path(movingai_dir / name, scen[0]))
+    probe = Problem(grid, scen[0].start, scen[0].goal, MoveModel())
+    if not spec.is_optimal(probe, spec.options):
+        pytest.skip(f"{algorithm} does not claim optimality under MovingAI's model")
+    lines = np.random.default_rng(2026).choice(len(scen), size=min(40, len(scen)), replace=False)
+    n, bad = _mismatches(movingai_dir / name, algorithm, sorted(lines.tolist()))
+    assert not bad, f"{len(bad)} of {n} lines differ, first: {bad[:5]}"
+
+
+def test_packaged_arena_matches_published_optima_without_shared():
+    """The copy inside the package (used by the demo) is checked on its own."""
+    n, bad = _mismatches(data_path("arena.map.scen"), "astar")
+    assert n == 130 and not bad
+
+
+def test_pinned_expansion_counts_on_arena():
+    """Regression pins: a change to the search order shows up here first.
+
+    Counts from this implementation (ties broken by heap order, neighbours in
+    E, W, S, N, SE, SW, NE, NW order); change them only with a reason in the commit.
+    """
+    grid = load_map(data_path("arena.map"))
+    scen = read_scenarios(data_path("arena.map.scen"))
+    s = scen[121]
+    got = {name: plan(grid, s.start, s.goal, algorithm=name).expanded
+           for name in ("bfs", "dijkstra", "astar", "greedy", "bidirectional")}
+    assert got == PINNED, got
+
+
+PINNED = {"bfs": 1387, "dijkstra": 1787, "astar": 76, "greedy": 36, "bidirectional": 69}
