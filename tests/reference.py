@@ -6,6 +6,7 @@ search graph, so a bug in navlab's move masks or costs cannot hide in both.
 
 from __future__ import annotations
 
+import itertools
 import math
 
 import numpy as np
@@ -79,7 +80,7 @@ def assert_valid_path(grid, result, connectivity=8, diagonal_cost=math.sqrt(2),
     assert tuple(path[-1]) == tuple(result.goal)
     total = 0.0
     length = 0.0
-    for a, b in zip(path[:-1], path[1:], strict=True):
+    for a, b in itertools.pairwise(path):
         a, b = (int(a[0]), int(a[1])), (int(b[0]), int(b[1]))
         assert not occ[a[1], a[0]], f"path enters obstacle {a}"
         move = (b[0] - a[0], b[1] - a[1])

@@ -17,8 +17,15 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
-from navlab.builtin import MOVINGAI_MODEL, STUDY_MODEL, StudyScenario, movingai_arena, study_scenarios
+from navlab.builtin import (
+    MOVINGAI_MODEL,
+    STUDY_MODEL,
+    StudyScenario,
+    movingai_arena,
+    study_scenarios,
+)
 from navlab.core.grid import GridMap
 from navlab.core.problem import MoveModel
 from navlab.core.result import PlanResult
@@ -41,7 +48,7 @@ class DemoReport:
     arena_matches: tuple[int, int] = (0, 0)
 
 
-def _model_kwargs(m: MoveModel) -> dict[str, object]:
+def _model_kwargs(m: MoveModel) -> dict[str, Any]:
     return {
         "connectivity": m.connectivity,
         "diagonal_cost": m.diagonal_cost,
@@ -102,8 +109,8 @@ def explain_study(sc: StudyScenario, results: list[PlanResult], model: MoveModel
             f"the optimum under this model costs {optimum:.4f} over {best.steps} moves; the "
             "study's figures count moves under its own model, so they are not comparable here."
         )
-        for alg, listed in sc.reported_paths.items():
-            chk = check_path(sc.grid, listed, model)
+        for alg, reported_path in sc.reported_paths.items():
+            chk = check_path(sc.grid, reported_path, model)
             if chk.valid:
                 lines.append(f"the study's {alg} path ({chk.steps} moves) is valid here and "
                              f"costs {chk.cost:.4f}.")
@@ -144,11 +151,6 @@ def explain_study(sc: StudyScenario, results: list[PlanResult], model: MoveModel
     return lines
 
 
-def _save(fig_fn: Callable[[Path], object], path: Path, report: DemoReport) -> None:
-    fig_fn(path)
-    report.files.append(path)
-
-
 def run_demo(out: Path, echo: Echo = print) -> DemoReport:
     """Run the demo, print its tables, and write pictures and ``report.md`` into ``out``."""
     from navlab.io._common import atomic_write
@@ -182,8 +184,8 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
             for line in explain_study(sc, results, model):
                 say(f"   * {line}")
             png = out / f"{sc.name}-{slug}-model.png"
-            _save(lambda p, r=results, m=model, n=sc.name: plot_comparison(
-                sc.grid, r, p, suptitle=f"{n}, {m.describe()}"), png, report)
+            plot_comparison(sc.grid, results, png, suptitle=f"{sc.name}, {model.describe()}")
+            report.files.append(png)
         say()
 
     grid, scen = movingai_arena()
@@ -210,10 +212,9 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
     longest = picks[-1]
     results = compare(grid, longest.start, longest.goal, names, record=True)
     png = out / "movingai-arena.png"
-    _save(lambda p: plot_comparison(
-        grid, results, p, suptitle=f"arena.map line {longest.line}: "
-        f"{longest.start} -> {longest.goal}, published optimum {longest.optimal:.4f}"),
-        png, report)
+    plot_comparison(grid, results, png, suptitle=f"arena.map line {longest.line}: "
+                    f"{longest.start} -> {longest.goal}, published optimum {longest.optimal:.4f}")
+    report.files.append(png)
     say()
     md = out / "report.md"
     text = "# navlab demo\n\n```\n" + "\n".join(report.sections) + "\n```\n"

@@ -288,7 +288,7 @@ def planners(json_out: bool) -> int:
     """List the registered planners and what each declares."""
     from navlab.planners import registry
 
-    rows = [
+    rows: list[dict[str, Any]] = [
         {
             "name": s.name,
             "family": s.family,
@@ -313,8 +313,11 @@ def planners(json_out: bool) -> int:
 @click.option("--out", "-o", type=click.Path(path_type=Path), default=Path("navlab-demo"),
               show_default=True, help="Folder for the pictures and the report.")
 def demo(out: Path) -> int:
-    """The main job on built-in data: the comparison study's two scenarios under the
-    study's and MovingAI's cost models, and MovingAI's arena against published optima."""
+    """The main job on built-in data.
+
+    The comparison study's two scenarios under the study's and MovingAI's cost
+    models, and MovingAI's arena against its published optima.
+    """
     from navlab.demo import run_demo
 
     run_demo(out, echo=_echo)

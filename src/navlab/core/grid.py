@@ -161,7 +161,7 @@ class GridMap:
         >>> g.resolution
         0.05
         """
-        fields = {
+        fields: dict[str, Any] = {
             "occupancy": self.occupancy,
             "cost": self.cost,
             "resolution": self.resolution,

@@ -67,12 +67,14 @@ class MoveModel:
 
 
 def _as_cell(value: Sequence[int], role: str) -> tuple[int, int]:
+    xi: int | None = None
+    yi: int | None = None
     try:
         x, y = value
         xi, yi = int(x), int(y)
     except (TypeError, ValueError):
-        raise InvalidOption(f"{role} must be a cell (x, y) of two integers, got {value!r}") from None
-    if xi != x or yi != y:
+        pass
+    if xi is None or yi is None or xi != x or yi != y:
         raise InvalidOption(f"{role} must be a cell (x, y) of two integers, got {value!r}")
     return (xi, yi)
 

@@ -144,10 +144,7 @@ class PlanResult:
         return d
 
     def __repr__(self) -> str:
-        if self.found:
-            body = f"cost={self.cost:.6g}, steps={self.steps}"
-        else:
-            body = self.status.value
+        body = f"cost={self.cost:.6g}, steps={self.steps}" if self.found else self.status.value
         return (
             f"PlanResult({self.algorithm}, {body}, expanded={self.expanded}, "
             f"time_ms={self.time_ms:.3g})"

@@ -10,13 +10,11 @@ compared the day it is registered.
 from __future__ import annotations
 
 import importlib
-
 from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import Any, Protocol
+from typing import Any
 
-from navlab.core.budget import Budget
 from navlab.core.errors import UnknownAlgorithm
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult
@@ -24,14 +22,9 @@ from navlab.core.result import PlanResult
 __all__ = ["PlannerFunc", "PlannerSpec", "get", "names", "register", "specs"]
 
 
-class PlannerFunc(Protocol):
-    """The one entry point every planner has."""
-
-    def __call__(
-        self, problem: Problem, *, budget: Budget | None = ..., record: bool = ..., **options: Any
-    ) -> PlanResult:
-        """Solve ``problem``; options are the planner's declared ones."""
-        ...
+#: The one entry point every planner has:
+#: ``func(problem, *, budget=None, record=False, **its_options) -> PlanResult``.
+PlannerFunc = Callable[..., PlanResult]
 
 
 @dataclass(frozen=True)
@@ -112,7 +105,7 @@ def get(name: str) -> PlannerSpec:
     >>> get("a-star")
     Traceback (most recent call last):
     ...
-    navlab.core.errors.UnknownAlgorithm: unknown algorithm 'a-star'; choose one of bfs, dfs, dijkstra, greedy, astar, bidirectional
+    navlab.core.errors.UnknownAlgorithm: unknown algorithm 'a-star'; choose one of bfs, dfs, ...
     """
     _load_builtin()
     try:

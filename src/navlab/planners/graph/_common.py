@@ -22,8 +22,10 @@ _COMPILED: set[str] = set()
 
 
 def ensure_compiled(kernel: str, planner: Callable[[Problem], object]) -> None:
-    """Run ``planner`` once on a tiny map so that its kernel is compiled (or loaded
-    from numba's cache) before anything is timed; once per kernel and process."""
+    """Compile (or load from numba's cache) a kernel before anything is timed.
+
+    Runs ``planner`` once on a tiny map, once per kernel and process.
+    """
     if kernel in _COMPILED:
         return
     _COMPILED.add(kernel)

@@ -28,7 +28,13 @@ from navlab.core.errors import InvalidOption
 from navlab.core.problem import SQRT2, MoveModel
 from navlab.planners.graph import _core
 
-__all__ = ["HEURISTICS", "diag_coefficient", "heuristic_code", "heuristic_distance", "is_admissible"]
+__all__ = [
+    "HEURISTICS",
+    "diag_coefficient",
+    "heuristic_code",
+    "heuristic_distance",
+    "is_admissible",
+]
 
 HEURISTICS: dict[str, int] = {
     "zero": _core.H_ZERO,

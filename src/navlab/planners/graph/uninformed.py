@@ -30,7 +30,7 @@ from navlab.planners.registry import PlannerSpec, register
 __all__ = ["bfs", "dfs"]
 
 
-def _bfs_optimal(problem: Problem, options: Mapping[str, Any] = {}) -> bool:  # noqa: B006
+def _bfs_optimal(problem: Problem, options: Mapping[str, Any] = {}) -> bool:
     return problem.moves.uniform_steps and not problem.grid.has_cost
 
 
