@@ -27,7 +27,7 @@ from navlab.builtin import (
     study_scenarios,
 )
 from navlab.core.grid import GridMap
-from navlab.core.problem import MoveModel
+from navlab.core.problem import MoveModel, Problem
 from navlab.core.result import PlanResult
 from navlab.path.validate import check_path
 from navlab.planners import registry
@@ -62,6 +62,12 @@ def ascii_map(grid: GridMap, start: tuple[int, int], goal: tuple[int, int]) -> s
     rows[start[1]][start[0]] = "S"
     rows[goal[1]][goal[0]] = "G"
     return "\n".join("    " + " ".join(r) for r in rows)
+
+
+def _skipped(problem: Problem) -> list[str]:
+    """One line per registered planner that cannot solve this kind of problem."""
+    return [f"{spec.name} not run: it {spec.requires(problem)}"
+            for spec in registry.specs() if not spec.supports(problem)]
 
 
 def _table(results: list[PlanResult], reported: dict[str, int] | None) -> str:
@@ -176,11 +182,12 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
             "(navlab cells: x = column, y = row from the top)")
         say(ascii_map(sc.grid, sc.start, sc.goal))
         for label, slug, model in models:
-            results = compare(sc.grid, sc.start, sc.goal, names, record=True,
-                              **_model_kwargs(model))
+            results = compare(sc.grid, sc.start, sc.goal, record=True, **_model_kwargs(model))
             say()
             say(f"-- under {label}: {model.describe()}")
             say(_table(results, sc.reported_steps if slug == "study" else None))
+            for line in _skipped(Problem(sc.grid, sc.start, sc.goal, model)):
+                say(f"   ({line})")
             for line in explain_study(sc, results, model):
                 say(f"   * {line}")
             png = out / f"{sc.name}-{slug}-model.png"
@@ -196,7 +203,7 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
             "matches"]
     rows = []
     for s in picks:
-        for r in compare(grid, s.start, s.goal, names):
+        for r in compare(grid, s.start, s.goal):
             match = abs(r.cost - s.optimal) <= 1e-4 * max(1.0, s.optimal)
             rows.append([str(s.line), r.algorithm, f"{s.optimal:.4f}", f"{r.cost:.4f}",
                          str(r.steps), str(r.expanded), f"{r.time_ms:.3f}",
@@ -210,7 +217,7 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
     say(f"A* (octile, no corner cutting) matches the published optimum on {ok} of "
         f"{len(scen)} arena problems.")
     longest = picks[-1]
-    results = compare(grid, longest.start, longest.goal, names, record=True)
+    results = compare(grid, longest.start, longest.goal, record=True)
     png = out / "movingai-arena.png"
     plot_comparison(grid, results, png, suptitle=f"arena.map line {longest.line}: "
                     f"{longest.start} -> {longest.goal}, published optimum {longest.optimal:.4f}")

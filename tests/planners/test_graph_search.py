@@ -3,13 +3,14 @@
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from navlab import Budget, GridMap, MoveModel, PlanStatus, Problem, plan, registry
+from navlab import Budget, GridMap, InvalidOption, MoveModel, PlanStatus, Problem, plan, registry
 from navlab.planners.graph.heuristics import HEURISTICS, heuristic_distance, is_admissible
 from navlab.planners.graph.space import grid_graph
 from tests.reference import assert_valid_path, distance, free_cells
@@ -54,7 +55,7 @@ def test_optimal_planners_equal_reference_optimum(case):
     ref = distance(grid.occupancy, start, goal, **model)
     problem = Problem(grid, start, goal, MoveModel(**model))
     for spec in registry.specs():
-        if not spec.is_optimal(problem, spec.options):
+        if not (spec.supports(problem) and spec.is_optimal(problem, spec.options)):
             continue
         r = plan(grid, start, goal, algorithm=spec.name, **model)
         assert r.optimal, spec.name
@@ -84,6 +85,12 @@ def test_cost_layer_optimum_equals_reference(case):
 def test_every_planner_is_valid_and_complete(case, name):
     grid, start, goal, model = case
     ref = distance(grid.occupancy, start, goal, cost=grid.cost, **model)
+    spec = registry.get(name)
+    why = spec.requires(Problem(grid, start, goal, MoveModel(**model)))
+    if why is not None:
+        with pytest.raises(InvalidOption, match=re.escape(why)):
+            plan(grid, start, goal, algorithm=name, **model)
+        return
     r = plan(grid, start, goal, algorithm=name, **model)
     if math.isinf(ref):
         assert r.status is PlanStatus.NO_PATH
@@ -172,8 +179,14 @@ def test_no_path_is_a_status_not_an_exception():
         assert r.status is PlanStatus.NO_PATH and not r.found
         assert r.path.shape == (0, 2) and math.isinf(r.cost)
         # the whole left region (6 cells); bidirectional search stops when either side
-        # runs dry, having expanded at most the smaller region plus its other side's share
-        assert r.expanded == 6 if name != "bidirectional" else 6 <= r.expanded <= 12
+        # runs dry, having expanded at most the smaller region plus its other side's share;
+        # JPS expands only the jump points of that region
+        if name == "bidirectional":
+            assert 6 <= r.expanded <= 12
+        elif name == "jps":
+            assert 1 <= r.expanded <= 6
+        else:
+            assert r.expanded == 6
 
 
 def test_corner_cutting_rule():
@@ -216,11 +229,12 @@ def test_expansion_order_is_recorded(name):
 def test_budget_expansion_limit():
     grid = GridMap.from_occupancy(np.zeros((50, 50), bool))
     for name in registry.names():
-        r = plan(grid, (0, 0), (49, 49), algorithm=name, max_expansions=10)
-        if r.found:  # greedy and DFS may reach the goal within 10 expansions: not here
-            pytest.fail(f"{name} found a 49-step path in 10 expansions")
+        limit = 1 if name == "jps" else 10  # JPS reaches this goal in 2 expansions
+        r = plan(grid, (0, 0), (49, 49), algorithm=name, max_expansions=limit)
+        if r.found:
+            pytest.fail(f"{name} found a 49-step path in {limit} expansions")
         assert r.status is PlanStatus.EXPANSION_LIMIT and r.status.budget_reached
-        assert r.expanded == 10
+        assert r.expanded == limit
         assert r.path.shape == (0, 2)
 
 

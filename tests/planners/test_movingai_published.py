@@ -36,9 +36,10 @@ def _mismatches(scen_path: Path, algorithm: str, lines=None):
 
 
 @pytest.mark.slow
+@pytest.mark.parametrize("algorithm", ["astar", "jps"])
 @pytest.mark.parametrize("name", SCEN_FILES)
-def test_astar_reproduces_every_published_optimum(movingai_dir, name):
-    n, bad = _mismatches(movingai_dir / name, "astar")
+def test_reproduces_every_published_optimum(movingai_dir, name, algorithm):
+    n, bad = _mismatches(movingai_dir / name, algorithm)
     assert n > 0 and not bad, f"{len(bad)} of {n} lines differ, first: {bad[:5]}"
 
 

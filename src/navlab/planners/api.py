@@ -112,6 +112,9 @@ def plan(
         raise InvalidOption("give either budget or max_expansions/time_limit, not both")
     spec, moves, taken, notes = _split_options(algorithm, dict(options), strict=True)
     problem = Problem(grid, tuple(start), tuple(goal), moves)  # type: ignore[arg-type]
+    why = spec.requires(problem)
+    if why is not None:
+        raise InvalidOption(f"{algorithm} {why}")
     result = spec.func(problem, budget=budget, record=record, **taken)
     if notes:
         object.__setattr__(result, "notes", result.notes + notes)
@@ -131,7 +134,9 @@ def compare(
     """Run several planners (default: every registered one) on the same problem.
 
     Options are shared; each planner takes those it declares and ignores the rest
-    silently (``heuristic`` means nothing to BFS).
+    silently (``heuristic`` means nothing to BFS). With the default list, planners
+    that cannot solve this kind of problem (JPS on a map with cell costs, say) are
+    left out; naming one explicitly is an error.
 
     Examples
     --------
@@ -141,6 +146,7 @@ def compare(
     >>> [(r.algorithm, round(r.cost, 3)) for r in compare(grid, (0, 0), (4, 4))][:3]
     [('bfs', 5.657), ('dfs', 24.0), ('dijkstra', 5.657)]
     """
+    explicit = algorithms is not None
     names = list(algorithms) if algorithms is not None else registry.names()
     if not names:
         raise InvalidOption("no algorithms to compare")
@@ -148,6 +154,8 @@ def compare(
     for name in names:
         spec, moves, taken, _ = _split_options(name, dict(options), strict=False)
         problem = Problem(grid, tuple(start), tuple(goal), moves)  # type: ignore[arg-type]
+        if not explicit and not spec.supports(problem):
+            continue
         results.append(spec.func(problem, budget=budget, record=record, **taken))
     return results
 

@@ -50,6 +50,9 @@ class PlannerSpec:
         ``is_optimal(problem, options) -> bool``, the same rule as code.
     options : mapping
         Option names the planner takes, with their defaults.
+    requires : callable
+        ``requires(problem) -> str | None``: why the planner cannot solve this kind
+        of problem (``"needs uniform costs"``), or ``None`` when it can.
     """
 
     name: str
@@ -60,6 +63,11 @@ class PlannerSpec:
     optimality: str
     is_optimal: Callable[[Problem, Mapping[str, Any]], bool]
     options: Mapping[str, Any] = field(default_factory=dict)
+    requires: Callable[[Problem], str | None] = field(default=lambda problem: None)
+
+    def supports(self, problem: Problem) -> bool:
+        """Whether the planner can solve ``problem`` (see ``requires``)."""
+        return self.requires(problem) is None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "options", MappingProxyType(dict(self.options)))
@@ -85,6 +93,7 @@ _BUILTIN = (
     "navlab.planners.graph.uninformed",
     "navlab.planners.graph.best_first",
     "navlab.planners.graph.bidirectional",
+    "navlab.planners.graph.jps",
 )
 
 

@@ -127,6 +127,17 @@ def _step_cost(i, j, k, cost, has_cost, diag):  # pragma: no cover - compiled
 
 
 @njit(**_C)
+def _offsets(wp, diag):  # pragma: no cover - compiled
+    """Flat index offset and step length of each direction."""
+    off = np.empty(8, dtype=np.int64)
+    step = np.empty(8, dtype=np.float64)
+    for k in range(8):
+        off[k] = DR[k] * wp + DC[k]
+        step[k] = 1.0 if k < 4 else diag
+    return off, step
+
+
+@njit(**_C)
 def best_first(
     mask, cost, has_cost, wp, diag, goal,
     g, parent, seen, gen, hkeys, hvals, ctr,
@@ -137,39 +148,57 @@ def best_first(
     Dijkstra is ``(1, 0)``, A* ``(1, 1)``, weighted A* ``(1, w)``, greedy best-first
     ``(0, 1)``. Stale heap entries are skipped on pop (lazy deletion); closed nodes
     are never reopened, which keeps A* optimal for consistent heuristics and
-    weighted A* within its weight of optimal.
+    weighted A* within its weight of optimal. Counters live in locals during the
+    loop and go back to ``ctr`` when the kernel returns.
     """
     goal_r = goal // wp
     goal_c = goal - goal_r * wp
     closed = gen + np.uint32(1)
     cap = hkeys.shape[0]
-    while ctr[0] > 0:
-        if ctr[1] >= stop_at:
-            return PAUSED
-        if ctr[0] + 8 > cap:
-            return GROW
+    off, step = _offsets(wp, diag)
+    n = ctr[0]
+    expanded = ctr[1]
+    generated = ctr[2]
+    n_open = ctr[3]
+    peak = ctr[4]
+    n_order = ctr[5]
+    use_h = wh != 0.0
+    status = EXHAUSTED
+    while n > 0:
+        if expanded >= stop_at:
+            status = PAUSED
+            break
+        if n + 8 > cap:
+            status = GROW
+            break
         cur = hvals[0]
-        ctr[0] = heap_pop(hkeys, hvals, ctr[0])
+        n = heap_pop(hkeys, hvals, n)
         if seen[cur] == closed:
             continue
         seen[cur] = closed
-        ctr[1] += 1
-        ctr[3] -= 1
+        expanded += 1
+        n_open -= 1
         if record:
-            order[ctr[5]] = cur
-            ctr[5] += 1
+            order[n_order] = cur
+            n_order += 1
         if cur == goal:
-            return FOUND
+            status = FOUND
+            break
         m = mask[cur]
         gcur = g[cur]
+        r = cur // wp
+        c = cur - r * wp
         for k in range(8):
             if not (m >> k) & 1:
                 continue
-            nb = cur + DR[k] * wp + DC[k]
+            nb = cur + off[k]
             s = seen[nb]
             if s == closed:
                 continue
-            ng = gcur + _step_cost(cur, nb, k, cost, has_cost, diag)
+            if has_cost:
+                ng = gcur + step[k] * 0.5 * (cost[cur] + cost[nb])
+            else:
+                ng = gcur + step[k]
             if s == gen:
                 if ng >= g[nb]:
                     continue
@@ -181,15 +210,23 @@ def best_first(
                 seen[nb] = gen
                 g[nb] = ng
                 parent[nb] = cur
-                ctr[3] += 1
-                if ctr[3] > ctr[4]:
-                    ctr[4] = ctr[3]
+                n_open += 1
+                if n_open > peak:
+                    peak = n_open
             f = wg * ng
-            if wh != 0.0:
-                f += wh * _h_at(nb, wp, goal_r, goal_c, hkind, diag_k)
-            ctr[0] = heap_push(hkeys, hvals, ctr[0], f, nb)
-            ctr[2] += 1
-    return EXHAUSTED
+            if use_h:
+                dr = r + DR[k] - goal_r
+                dc = c + DC[k] - goal_c
+                f += wh * heuristic(hkind, abs(dr), abs(dc), diag_k)
+            n = heap_push(hkeys, hvals, n, f, nb)
+            generated += 1
+    ctr[0] = n
+    ctr[1] = expanded
+    ctr[2] = generated
+    ctr[3] = n_open
+    ctr[4] = peak
+    ctr[5] = n_order
+    return status
 
 
 @njit(**_C)

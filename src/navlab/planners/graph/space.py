@@ -122,7 +122,16 @@ class GridGraph:
             self.cost = np.ones(1, dtype=np.float64)
         self.n = self.hp * self.wp
         self._spare: list[Workspace] = []
+        self._free: NDArray[np.uint8] | None = None
         self._lock = threading.Lock()
+
+    def free_padded(self) -> NDArray[np.uint8]:
+        """Free cells as a flat padded uint8 array (1 = free), built on first use."""
+        if self._free is None:
+            f = np.zeros((self.hp, self.wp), dtype=np.uint8)
+            f[1:-1, 1:-1] = ~self.grid.occupancy
+            self._free = f.ravel()
+        return self._free
 
     def index(self, cell: tuple[int, int]) -> int:
         """Padded flat index of cell ``(x, y)``."""
