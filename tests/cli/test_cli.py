@@ -168,7 +168,7 @@ def test_planners_listing(capsys):
     rows = json.loads(out)
     assert code == 0 and [r["name"] for r in rows] == registry.names()
     assert next(r for r in rows if r["name"] == "astar")["options"] == {
-        "heuristic": "octile", "weight": 1.0}
+        "heuristic": "auto", "weight": 1.0, "tie_break": "auto"}
 
 
 def test_demo_writes_pictures_and_report(capsys, tmp_path):

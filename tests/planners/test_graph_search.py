@@ -128,11 +128,12 @@ def test_bfs_finds_fewest_moves(case):
         assert r.steps == hops
 
 
-@given(problems(), st.sampled_from(sorted(HEURISTICS)))
-def test_astar_with_any_admissible_heuristic_is_optimal(case, heuristic):
+@given(problems(), st.sampled_from(sorted(HEURISTICS)), st.sampled_from(["auto", "depth", "none"]))
+def test_astar_with_any_admissible_heuristic_is_optimal(case, heuristic, tie_break):
     grid, start, goal, model = case
     moves = MoveModel(**model)
-    r = plan(grid, start, goal, algorithm="astar", heuristic=heuristic, **model)
+    r = plan(grid, start, goal, algorithm="astar", heuristic=heuristic, tie_break=tie_break,
+             **model)
     assert r.heuristic_admissible is is_admissible(heuristic, moves)
     ref = distance(grid.occupancy, start, goal, **model)
     if math.isinf(ref):
@@ -296,3 +297,21 @@ def test_greedy_and_dfs_are_not_optimal_somewhere():
     dfs = plan(grid, (1, 6), (11, 6), algorithm="dfs")
     assert dfs.found and dfs.cost > ref and not dfs.optimal
     assert not registry.get("greedy").claims_optimal and not registry.get("dfs").claims_optimal
+
+
+def test_depth_tie_break_saves_expansions_where_ties_abound():
+    """On an open uniform-cost grid every cell inside the start-goal box ties on f."""
+    grid = GridMap.from_occupancy(np.zeros((60, 60), bool))
+    kw = dict(connectivity=4)
+    depth = plan(grid, (0, 0), (59, 59), tie_break="depth", **kw)
+    heap = plan(grid, (0, 0), (59, 59), tie_break="none", **kw)
+    auto = plan(grid, (0, 0), (59, 59), **kw)
+    assert depth.cost == heap.cost == auto.cost == 118
+    assert depth.expanded == 119  # straight down the tie plateau, one cell per step
+    assert heap.expanded > 5 * depth.expanded
+    assert auto.expanded == depth.expanded
+    # octile: auto leaves ties to the heap
+    assert plan(grid, (0, 0), (59, 59)).expanded == plan(grid, (0, 0), (59, 59),
+                                                          tie_break="none").expanded
+    with pytest.raises(InvalidOption, match="tie_break"):
+        plan(grid, (0, 0), (1, 1), tie_break="random")

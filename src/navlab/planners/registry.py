@@ -110,7 +110,7 @@ def get(name: str) -> PlannerSpec:
     Examples
     --------
     >>> get("astar").options["heuristic"]
-    'octile'
+    'auto'
     >>> get("a-star")
     Traceback (most recent call last):
     ...

@@ -43,6 +43,21 @@ from numba import njit
 DR = np.array([0, 0, 1, -1, 1, 1, -1, -1], dtype=np.int64)
 DC = np.array([1, -1, 0, 0, 1, -1, 1, -1], dtype=np.int64)
 
+
+def _bit_table() -> tuple[np.ndarray, np.ndarray]:
+    """For each 8-bit move mask, its set bits in order: iterating over them avoids an
+    unpredictable branch per direction in the inner loop."""
+    dirs = np.zeros((256, 8), dtype=np.int8)
+    count = np.zeros(256, dtype=np.int8)
+    for m in range(256):
+        ks = [k for k in range(8) if (m >> k) & 1]
+        dirs[m, : len(ks)] = ks
+        count[m] = len(ks)
+    return dirs, count
+
+
+MASK_DIRS, MASK_COUNT = _bit_table()
+
 FOUND = 0
 EXHAUSTED = 1
 PAUSED = 2
@@ -119,6 +134,52 @@ def heap_pop(keys, vals, n):  # pragma: no cover - compiled
 
 
 @njit(**_C)
+def heap_push_tie(keys, sec, vals, n, key, s, val):  # pragma: no cover - compiled
+    """Push onto a min-heap ordered by ``(key, sec)``; returns the new size."""
+    i = n
+    while i > 0:
+        p = (i - 1) >> 1
+        kp = keys[p]
+        if kp < key or (kp == key and sec[p] <= s):
+            break
+        keys[i] = kp
+        sec[i] = sec[p]
+        vals[i] = vals[p]
+        i = p
+    keys[i] = key
+    sec[i] = s
+    vals[i] = val
+    return n + 1
+
+
+@njit(**_C)
+def heap_pop_tie(keys, sec, vals, n):  # pragma: no cover - compiled
+    """Remove the root of a ``(key, sec)`` heap of ``n > 0`` entries; returns the new size."""
+    n -= 1
+    key = keys[n]
+    s = sec[n]
+    val = vals[n]
+    i = 0
+    while True:
+        c = 2 * i + 1
+        if c >= n:
+            break
+        if c + 1 < n and (keys[c + 1] < keys[c] or (keys[c + 1] == keys[c] and sec[c + 1] < sec[c])):
+            c += 1
+        if keys[c] > key or (keys[c] == key and sec[c] >= s):
+            break
+        keys[i] = keys[c]
+        sec[i] = sec[c]
+        vals[i] = vals[c]
+        i = c
+    if n > 0:
+        keys[i] = key
+        sec[i] = s
+        vals[i] = val
+    return n
+
+
+@njit(**_C)
 def _step_cost(i, j, k, cost, has_cost, diag):  # pragma: no cover - compiled
     d = 1.0 if k < 4 else diag
     if has_cost:
@@ -140,16 +201,18 @@ def _offsets(wp, diag):  # pragma: no cover - compiled
 @njit(**_C)
 def best_first(
     mask, cost, has_cost, wp, diag, goal,
-    g, parent, seen, gen, hkeys, hvals, ctr,
-    wg, wh, hkind, diag_k, stop_at, order, record,
+    g, parent, seen, gen, hkeys, hvals, hsec, ctr,
+    wg, wh, hkind, diag_k, tie, stop_at, order, record,
 ):  # pragma: no cover - compiled
     """Best-first search on ``f = wg * g + wh * h`` (one kernel, four planners).
 
     Dijkstra is ``(1, 0)``, A* ``(1, 1)``, weighted A* ``(1, w)``, greedy best-first
     ``(0, 1)``. Stale heap entries are skipped on pop (lazy deletion); closed nodes
     are never reopened, which keeps A* optimal for consistent heuristics and
-    weighted A* within its weight of optimal. Counters live in locals during the
-    loop and go back to ``ctr`` when the kernel returns.
+    weighted A* within its weight of optimal. With ``tie`` the heap orders equal
+    ``f`` by larger ``g`` first (``hsec`` holds ``-g``), which saves many expansions
+    where ties abound (uniform step costs). Counters live in locals during the loop
+    and go back to ``ctr`` when the kernel returns.
     """
     goal_r = goal // wp
     goal_c = goal - goal_r * wp
@@ -172,7 +235,10 @@ def best_first(
             status = GROW
             break
         cur = hvals[0]
-        n = heap_pop(hkeys, hvals, n)
+        if tie:
+            n = heap_pop_tie(hkeys, hsec, hvals, n)
+        else:
+            n = heap_pop(hkeys, hvals, n)
         if seen[cur] == closed:
             continue
         seen[cur] = closed
@@ -188,9 +254,8 @@ def best_first(
         gcur = g[cur]
         r = cur // wp
         c = cur - r * wp
-        for k in range(8):
-            if not (m >> k) & 1:
-                continue
+        for j in range(MASK_COUNT[m]):
+            k = MASK_DIRS[m, j]
             nb = cur + off[k]
             s = seen[nb]
             if s == closed:
@@ -218,7 +283,10 @@ def best_first(
                 dr = r + DR[k] - goal_r
                 dc = c + DC[k] - goal_c
                 f += wh * heuristic(hkind, abs(dr), abs(dc), diag_k)
-            n = heap_push(hkeys, hvals, n, f, nb)
+            if tie:
+                n = heap_push_tie(hkeys, hsec, hvals, n, f, -ng, nb)
+            else:
+                n = heap_push(hkeys, hvals, n, f, nb)
             generated += 1
     ctr[0] = n
     ctr[1] = expanded

@@ -37,7 +37,12 @@ from navlab.planners.graph._common import (
     trace,
     trivial_result,
 )
-from navlab.planners.graph.heuristics import diag_coefficient, heuristic_code, is_admissible
+from navlab.planners.graph.heuristics import (
+    diag_coefficient,
+    heuristic_code,
+    is_admissible,
+    resolve_heuristic,
+)
 from navlab.planners.graph.space import grid_graph
 from navlab.planners.registry import PlannerSpec, register
 
@@ -71,13 +76,14 @@ def best_first_search(
     *,
     wg: float,
     wh: float,
-    heuristic: str = "octile",
+    heuristic: str = "auto",
     algorithm: str = "best_first",
     budget: Budget | None = None,
     record: bool = False,
     options: Mapping[str, Any] | None = None,
     optimal: bool = False,
     notes: tuple[str, ...] = (),
+    tie_break: bool = False,
 ) -> PlanResult:
     """Best-first search on ``f = wg * g + wh * h``; the engine of the four planners.
 
@@ -97,11 +103,14 @@ def best_first_search(
         Keep the expansion order in the result.
     options, optimal, notes
         Passed through to the result.
+    tie_break : bool
+        Order equal ``f`` by larger ``g`` first.
 
     Returns
     -------
     PlanResult
     """
+    heuristic = resolve_heuristic(heuristic, problem.moves)
     hkind = heuristic_code(heuristic)
     ensure_compiled("best_first", lambda p: best_first_search(p, wg=1.0, wh=1.0))
     graph = grid_graph(problem.grid, problem.moves)
@@ -126,7 +135,7 @@ def best_first_search(
         wr, wc = divmod(t, graph.wp)
         sr, sc = divmod(s, graph.wp)
         h0 = float(_core.heuristic(hkind, abs(sr - wr), abs(sc - wc), diag_k))
-        ws.keys[0], ws.vals[0] = wh * h0, s
+        ws.keys[0], ws.vals[0], ws.sec[0] = wh * h0, s, 0.0
         ctr[0], ctr[2], ctr[3], ctr[4] = 1, 1, 1, 1
 
         def step(stop_at: int) -> int:
@@ -134,8 +143,9 @@ def best_first_search(
                 _core.best_first(
                     graph.mask, graph.cost, graph.has_cost, graph.wp,
                     problem.moves.diagonal_cost, t,
-                    ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ctr,
-                    float(wg), float(wh), hkind, diag_k, stop_at, run.order, record,
+                    ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ctr,
+                    float(wg), float(wh), hkind, diag_k, bool(tie_break), stop_at,
+                    run.order, record,
                 )
             )
 
@@ -169,15 +179,41 @@ def dijkstra(
     )
 
 
+TIE_BREAKS = ("auto", "depth", "none")
+
+
+def resolve_tie_break(tie_break: str, problem: Problem) -> bool:
+    """Whether to order equal ``f`` by larger ``g``.
+
+    ``"auto"`` does so when every move costs the same (4-connected, or diagonal cost
+    1, and no cell costs): there ties are everywhere and breaking them toward the goal
+    saves most expansions. On octile grids it saves almost none and costs time per
+    expansion, so ``"auto"`` leaves them to the heap.
+    """
+    if tie_break not in TIE_BREAKS:
+        raise InvalidOption(
+            f"unknown tie_break {tie_break!r}; choose one of {', '.join(TIE_BREAKS)}"
+        )
+    if tie_break == "auto":
+        return problem.moves.uniform_steps and not problem.grid.has_cost
+    return tie_break == "depth"
+
+
 def astar(
     problem: Problem,
     *,
-    heuristic: str = "octile",
+    heuristic: str = "auto",
     weight: float = 1.0,
+    tie_break: str = "auto",
     budget: Budget | None = None,
     record: bool = False,
 ) -> PlanResult:
     """A* (``weight = 1``) or weighted A* (``weight = w > 1``: cost at most ``w`` x optimal).
+
+    ``tie_break`` orders nodes of equal ``f``: ``"depth"`` (larger ``g`` first),
+    ``"none"`` (heap order), or ``"auto"`` (depth when every move costs the same; see
+    :func:`resolve_tie_break`). It changes which optimal path is found and how many
+    nodes are expanded, never the cost.
 
     Examples
     --------
@@ -192,22 +228,24 @@ def astar(
     ...
     navlab.core.errors.InvalidOption: weight must be a number >= 1, got 0.5
     """
+    heuristic = resolve_heuristic(heuristic, problem.moves)
     w = check_weight(weight)
+    tie = resolve_tie_break(tie_break, problem)
     admissible, notes = admissibility_note(heuristic, problem)
     if w > 1:
         notes += (f"weighted A* (w={w:g}): cost within {w:g} x optimal"
                   + ("" if admissible else " only for an admissible heuristic"),)
     return best_first_search(
         problem, wg=1.0, wh=w, heuristic=heuristic, algorithm="astar", budget=budget,
-        record=record, options={"heuristic": heuristic, "weight": w},
-        optimal=admissible and w == 1.0, notes=notes,
+        record=record, options={"heuristic": heuristic, "weight": w, "tie_break": tie_break},
+        optimal=admissible and w == 1.0, notes=notes, tie_break=tie,
     )
 
 
 def greedy(
     problem: Problem,
     *,
-    heuristic: str = "octile",
+    heuristic: str = "auto",
     budget: Budget | None = None,
     record: bool = False,
 ) -> PlanResult:
@@ -221,7 +259,7 @@ def greedy(
     >>> greedy(Problem(grid, (0, 0), (5, 0))).expanded    # straight at the goal
     6
     """
-    heuristic_code(heuristic)
+    heuristic = resolve_heuristic(heuristic, problem.moves)
     return best_first_search(
         problem, wg=0.0, wh=1.0, heuristic=heuristic, algorithm="greedy", budget=budget,
         record=record, options={"heuristic": heuristic}, optimal=False,
@@ -230,7 +268,7 @@ def greedy(
 
 def _astar_optimal(problem: Problem, options: Mapping[str, Any]) -> bool:
     return bool(
-        is_admissible(options.get("heuristic", "octile"), problem.moves)
+        is_admissible(options.get("heuristic", "auto"), problem.moves)
         and float(options.get("weight", 1.0)) == 1.0
     )
 
@@ -244,12 +282,12 @@ register(PlannerSpec(
     name="greedy", func=greedy, family="graph", complete=True,
     summary="greedy best-first: best-first on h",
     optimality="never", is_optimal=lambda p, o: False,
-    options={"heuristic": "octile"},
+    options={"heuristic": "auto"},
 ))
 register(PlannerSpec(
     name="astar", func=astar, family="graph", complete=True,
     summary="A*: best-first on g + w*h (weighted A* for w > 1)",
     optimality="with an admissible heuristic and weight 1",
     is_optimal=_astar_optimal,
-    options={"heuristic": "octile", "weight": 1.0},
+    options={"heuristic": "auto", "weight": 1.0, "tie_break": "auto"},
 ))

@@ -28,7 +28,12 @@ from navlab.planners.graph._common import (
     trivial_result,
 )
 from navlab.planners.graph.best_first import admissibility_note
-from navlab.planners.graph.heuristics import diag_coefficient, heuristic_code, is_admissible
+from navlab.planners.graph.heuristics import (
+    diag_coefficient,
+    heuristic_code,
+    is_admissible,
+    resolve_heuristic,
+)
 from navlab.planners.graph.space import grid_graph
 from navlab.planners.registry import PlannerSpec, register
 
@@ -38,7 +43,7 @@ __all__ = ["bidirectional_astar"]
 def bidirectional_astar(
     problem: Problem,
     *,
-    heuristic: str = "octile",
+    heuristic: str = "auto",
     budget: Budget | None = None,
     record: bool = False,
 ) -> PlanResult:
@@ -56,6 +61,7 @@ def bidirectional_astar(
     >>> round(r.cost, 4), r.path[0].tolist(), r.path[-1].tolist()
     (11.6569, [0, 0], [6, 0])
     """
+    heuristic = resolve_heuristic(heuristic, problem.moves)
     hkind = heuristic_code(heuristic)
     ensure_compiled("bidirectional", bidirectional_astar)
     admissible, notes = admissibility_note(heuristic, problem)
@@ -117,12 +123,12 @@ def bidirectional_astar(
 
 
 def _optimal(problem: Problem, options: Mapping[str, Any]) -> bool:
-    return is_admissible(options.get("heuristic", "octile"), problem.moves)
+    return is_admissible(options.get("heuristic", "auto"), problem.moves)
 
 
 register(PlannerSpec(
     name="bidirectional", func=bidirectional_astar, family="graph", complete=True,
     summary="bidirectional A*: searches from both ends (average potential)",
     optimality="with an admissible heuristic", is_optimal=_optimal,
-    options={"heuristic": "octile"},
+    options={"heuristic": "auto"},
 ))

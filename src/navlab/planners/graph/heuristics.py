@@ -13,6 +13,8 @@ octile     dx + dy + (min(d, 2) - 2) min(dx, dy)           always: the exact 8-c
 euclidean  sqrt(dx^2 + dy^2)                               4-connected, or diagonal >= sqrt 2
 =========  ==============================================  ==========================
 
+``auto`` (the planners' default) picks the exact obstacle-free distance of the move
+model: manhattan on 4-connected grids, octile on 8-connected ones.
 ``d`` is the diagonal step cost. With ``d = sqrt 2`` octile is the familiar
 ``max + (sqrt 2 - 1) min``; with ``d = 1`` it equals chebyshev. Cell costs are at
 least 1 and so never break admissibility. All five are consistent whenever they are
@@ -30,6 +32,7 @@ from navlab.planners.graph import _core
 
 __all__ = [
     "HEURISTICS",
+    "resolve_heuristic",
     "diag_coefficient",
     "heuristic_code",
     "heuristic_distance",
@@ -45,13 +48,27 @@ HEURISTICS: dict[str, int] = {
 }
 
 
+def resolve_heuristic(name: str, moves: MoveModel) -> str:
+    """Replace ``"auto"`` by the exact free-space distance of ``moves``.
+
+    Examples
+    --------
+    >>> resolve_heuristic("auto", MoveModel(connectivity=4)), resolve_heuristic("auto", MoveModel())
+    ('manhattan', 'octile')
+    """
+    if name == "auto":
+        return "manhattan" if moves.connectivity == 4 else "octile"
+    heuristic_code(name)
+    return name
+
+
 def heuristic_code(name: str) -> int:
     """The kernel code of a heuristic name; :class:`InvalidOption` for unknown names."""
     try:
         return HEURISTICS[name]
     except KeyError:
         raise InvalidOption(
-            f"unknown heuristic {name!r}; choose one of {', '.join(HEURISTICS)}"
+            f"unknown heuristic {name!r}; choose one of auto, {', '.join(HEURISTICS)}"
         ) from None
 
 
@@ -85,7 +102,7 @@ def is_admissible(name: str, moves: MoveModel) -> bool:
     >>> is_admissible("octile", MoveModel(diagonal_cost=1.0))
     True
     """
-    heuristic_code(name)
+    name = resolve_heuristic(name, moves)
     d = moves.diagonal_cost
     if name in ("zero", "chebyshev", "octile"):
         return True

@@ -59,6 +59,7 @@ class Workspace:
         self.seen = np.zeros(n, dtype=np.uint32)
         self.keys = np.empty(1024, dtype=np.float64)
         self.vals = np.empty(1024, dtype=np.int32)
+        self.sec = np.empty(1024, dtype=np.float64)
         self.gen = np.uint32(0)
         self._queue: NDArray[np.int32] | None = None
 
@@ -81,6 +82,7 @@ class Workspace:
         n = self.keys.shape[0] * 2
         self.keys = np.resize(self.keys, n)
         self.vals = np.resize(self.vals, n)
+        self.sec = np.resize(self.sec, n)
 
     @property
     def nbytes(self) -> int:
@@ -88,7 +90,7 @@ class Workspace:
         q = 0 if self._queue is None else self._queue.nbytes
         return (
             self.g.nbytes + self.parent.nbytes + self.seen.nbytes
-            + self.keys.nbytes + self.vals.nbytes + q
+            + self.keys.nbytes + self.vals.nbytes + self.sec.nbytes + q
         )
 
 
