@@ -315,3 +315,19 @@ def test_depth_tie_break_saves_expansions_where_ties_abound():
                                                           tie_break="none").expanded
     with pytest.raises(InvalidOption, match="tie_break"):
         plan(grid, (0, 0), (1, 1), tie_break="random")
+
+
+@given(problems(with_cost="maybe"))
+def test_distance_field_equals_reference(case):
+    import scipy.sparse.csgraph
+
+    from navlab import distance_field
+    from tests.reference import csgraph
+
+    grid, start, _, model = case
+    d = distance_field(grid, start, **model)
+    ref = scipy.sparse.csgraph.dijkstra(
+        csgraph(grid.occupancy, cost=grid.cost, **model), indices=start[1] * grid.width + start[0]
+    ).reshape(grid.shape)
+    assert np.array_equal(np.isinf(d), np.isinf(ref))
+    np.testing.assert_allclose(d[np.isfinite(d)], ref[np.isfinite(ref)], rtol=1e-9, atol=1e-12)

@@ -20,14 +20,16 @@ without ``g``), and it is literally how they run here: one compiled kernel,
 from __future__ import annotations
 
 import math
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 
 from navlab.core.budget import Budget
 from navlab.core.errors import InvalidOption
-from navlab.core.problem import Problem
+from navlab.core.grid import GridMap
+from navlab.core.problem import SQRT2, MoveModel, Problem
 from navlab.core.result import PlanResult, PlanStatus
 from navlab.planners.graph import _core
 from navlab.planners.graph._common import (
@@ -46,7 +48,7 @@ from navlab.planners.graph.heuristics import (
 from navlab.planners.graph.space import grid_graph
 from navlab.planners.registry import PlannerSpec, register
 
-__all__ = ["astar", "best_first_search", "dijkstra", "greedy"]
+__all__ = ["astar", "best_first_search", "dijkstra", "distance_field", "greedy"]
 
 
 def check_weight(weight: Any) -> float:
@@ -264,6 +266,65 @@ def greedy(
         problem, wg=0.0, wh=1.0, heuristic=heuristic, algorithm="greedy", budget=budget,
         record=record, options={"heuristic": heuristic}, optimal=False,
     )
+
+
+def distance_field(
+    grid: GridMap,
+    source: Sequence[int],
+    *,
+    connectivity: int = 8,
+    diagonal_cost: float = SQRT2,
+    corner_cutting: bool = False,
+) -> NDArray[np.float64]:
+    """Cost of the cheapest path from ``source`` to every cell (Dijkstra to exhaustion).
+
+    Parameters
+    ----------
+    grid : GridMap
+    source : (int, int)
+        Cell ``(x, y)``.
+    connectivity, diagonal_cost, corner_cutting
+        The move model, as for :func:`navlab.plan`.
+
+    Returns
+    -------
+    ndarray of float64, shape (H, W)
+        Indexed ``[row, col]``; ``inf`` where unreachable (and on obstacles).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab import GridMap
+    >>> d = distance_field(GridMap.from_occupancy(np.zeros((2, 3), bool)), (0, 0))
+    >>> np.round(d, 3).tolist()
+    [[0.0, 1.0, 2.0], [1.0, 1.414, 2.414]]
+    """
+    moves = MoveModel(connectivity, diagonal_cost, corner_cutting)
+    problem = Problem(grid, tuple(source), tuple(source), moves)  # type: ignore[arg-type]
+    ensure_compiled("best_first", lambda p: best_first_search(p, wg=1.0, wh=1.0))
+    graph = grid_graph(grid, moves)
+    s = graph.index(problem.start)
+    with graph.workspaces(1) as (ws,):
+        gen = ws.next_generation()
+        ctr = np.zeros(16, dtype=np.int64)
+        ws.g[s] = 0.0
+        ws.parent[s] = -1
+        ws.seen[s] = gen
+        ws.keys[0], ws.vals[0], ws.sec[0] = 0.0, s, 0.0
+        ctr[0], ctr[2], ctr[3], ctr[4] = 1, 1, 1, 1
+        order = np.empty(1, dtype=np.int32)
+        while True:
+            code = _core.best_first(
+                graph.mask, graph.cost, graph.has_cost, graph.wp, moves.diagonal_cost, -1,
+                ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ctr,
+                1.0, 0.0, 0, 0.0, False, 1 << 62, order, False,
+            )
+            if code != _core.GROW:
+                break
+            ws.grow_heap()
+        reached = (ws.seen == gen + 1).reshape(graph.hp, graph.wp)[1:-1, 1:-1]
+        g = ws.g.reshape(graph.hp, graph.wp)[1:-1, 1:-1]
+        return np.where(reached, g, np.inf)
 
 
 def _astar_optimal(problem: Problem, options: Mapping[str, Any]) -> bool:
