@@ -128,7 +128,7 @@ def test_bfs_finds_fewest_moves(case):
         assert r.steps == hops
 
 
-@given(problems(), st.sampled_from(sorted(HEURISTICS)), st.sampled_from(["auto", "depth", "none"]))
+@given(problems(), st.sampled_from(sorted(HEURISTICS)), st.sampled_from(["auto", "lifo", "depth", "none"]))
 def test_astar_with_any_admissible_heuristic_is_optimal(case, heuristic, tie_break):
     grid, start, goal, model = case
     moves = MoveModel(**model)
@@ -305,14 +305,13 @@ def test_depth_tie_break_saves_expansions_where_ties_abound():
     kw = dict(connectivity=4)
     depth = plan(grid, (0, 0), (59, 59), tie_break="depth", **kw)
     heap = plan(grid, (0, 0), (59, 59), tie_break="none", **kw)
+    lifo = plan(grid, (0, 0), (59, 59), tie_break="lifo", **kw)
     auto = plan(grid, (0, 0), (59, 59), **kw)
-    assert depth.cost == heap.cost == auto.cost == 118
+    assert depth.cost == heap.cost == lifo.cost == auto.cost == 118
     assert depth.expanded == 119  # straight down the tie plateau, one cell per step
     assert heap.expanded > 5 * depth.expanded
-    assert auto.expanded == depth.expanded
-    # octile: auto leaves ties to the heap
-    assert plan(grid, (0, 0), (59, 59)).expanded == plan(grid, (0, 0), (59, 59),
-                                                          tie_break="none").expanded
+    assert lifo.expanded < heap.expanded / 2
+    assert auto.expanded == lifo.expanded
     with pytest.raises(InvalidOption, match="tie_break"):
         plan(grid, (0, 0), (1, 1), tie_break="random")
 

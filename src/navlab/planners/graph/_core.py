@@ -110,6 +110,22 @@ def heap_push(keys, vals, n, key, val):  # pragma: no cover - compiled
 
 
 @njit(**_C)
+def heap_push_lifo(keys, vals, n, key, val):  # pragma: no cover - compiled
+    """Push above every entry of an equal key (newest first among ties)."""
+    i = n
+    while i > 0:
+        p = (i - 1) >> 1
+        if keys[p] < key:
+            break
+        keys[i] = keys[p]
+        vals[i] = vals[p]
+        i = p
+    keys[i] = key
+    vals[i] = val
+    return n + 1
+
+
+@njit(**_C)
 def heap_pop(keys, vals, n):  # pragma: no cover - compiled
     """Remove the root of a heap of ``n > 0`` entries; returns the new size."""
     n -= 1
@@ -202,7 +218,7 @@ def _offsets(wp, diag):  # pragma: no cover - compiled
 def best_first(
     mask, cost, has_cost, wp, diag, goal,
     g, parent, seen, gen, hkeys, hvals, hsec, ctr,
-    wg, wh, hkind, diag_k, tie, stop_at, order, record,
+    wg, wh, hkind, diag_k, tie, tie_eps, stop_at, order, record,
 ):  # pragma: no cover - compiled
     """Best-first search on ``f = wg * g + wh * h`` (one kernel, four planners).
 
@@ -211,7 +227,10 @@ def best_first(
     are never reopened, which keeps A* optimal for consistent heuristics and
     weighted A* within its weight of optimal. With ``tie`` the heap orders equal
     ``f`` by larger ``g`` first (``hsec`` holds ``-g``), which saves many expansions
-    where ties abound (uniform step costs). Counters live in locals during the loop
+    where ties abound (uniform step costs). Where every ``f`` is an integer (unit
+    steps, integer heuristic), ``tie_eps > 0`` does the same more cheaply: the key is
+    ``f - tie_eps * g`` with ``tie_eps * g < 1/2``, so distinct ``f`` keep their order.
+    ``tie_eps < 0`` pushes above equal keys instead (newest first among ties). Counters live in locals during the loop
     and go back to ``ctr`` when the kernel returns.
     """
     goal_r = goal // wp
@@ -283,8 +302,12 @@ def best_first(
                 dr = r + DR[k] - goal_r
                 dc = c + DC[k] - goal_c
                 f += wh * heuristic(hkind, abs(dr), abs(dc), diag_k)
+            if tie_eps > 0.0:
+                f -= tie_eps * ng
             if tie:
                 n = heap_push_tie(hkeys, hsec, hvals, n, f, -ng, nb)
+            elif tie_eps < 0.0:
+                n = heap_push_lifo(hkeys, hvals, n, f, nb)
             else:
                 n = heap_push(hkeys, hvals, n, f, nb)
             generated += 1

@@ -85,7 +85,7 @@ def best_first_search(
     options: Mapping[str, Any] | None = None,
     optimal: bool = False,
     notes: tuple[str, ...] = (),
-    tie_break: bool = False,
+    tie_break: str = "none",
 ) -> PlanResult:
     """Best-first search on ``f = wg * g + wh * h``; the engine of the four planners.
 
@@ -105,8 +105,8 @@ def best_first_search(
         Keep the expansion order in the result.
     options, optimal, notes
         Passed through to the result.
-    tie_break : bool
-        Order equal ``f`` by larger ``g`` first.
+    tie_break : {"none", "lifo", "depth"}
+        Order among equal ``f`` (see :func:`resolve_tie_break`).
 
     Returns
     -------
@@ -128,6 +128,16 @@ def best_first_search(
     s, t = graph.index(problem.start), graph.index(problem.goal)
     diag_k = diag_coefficient(problem.moves)
     run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
+    lex, tie_eps = False, 0.0
+    if tie_break == "lifo":
+        tie_eps = -1.0  # the kernel's flag for LIFO pushes
+    elif tie_break == "depth":
+        if _integer_keys(problem, heuristic, wg, wh):
+            # every f is an integer and g < n * max step: keys f - eps g keep the order
+            # of distinct f and break ties toward larger g, on a one-key heap
+            tie_eps = 0.25 / (graph.n * max(1.0, problem.moves.diagonal_cost) + 1.0)
+        else:
+            lex = True
     with graph.workspaces(1) as (ws,):
         gen = ws.next_generation()
         ctr = np.zeros(16, dtype=np.int64)
@@ -146,7 +156,7 @@ def best_first_search(
                     graph.mask, graph.cost, graph.has_cost, graph.wp,
                     problem.moves.diagonal_cost, t,
                     ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ctr,
-                    float(wg), float(wh), hkind, diag_k, bool(tie_break), stop_at,
+                    float(wg), float(wh), hkind, diag_k, lex, tie_eps, stop_at,
                     run.order, record,
                 )
             )
@@ -159,6 +169,16 @@ def best_first_search(
             status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
         )
+
+
+def _integer_keys(problem: Problem, heuristic: str, wg: float, wh: float) -> bool:
+    """Whether every ``f = wg g + wh h`` of this search is an integer."""
+    m = problem.moves
+    steps_int = not problem.grid.has_cost and (m.connectivity == 4 or m.diagonal_cost == 1.0)
+    h_int = heuristic in ("zero", "manhattan", "chebyshev") or (
+        heuristic == "octile" and (m.connectivity == 4 or m.diagonal_cost in (1.0, 2.0))
+    )
+    return steps_int and h_int and float(wg).is_integer() and float(wh).is_integer()
 
 
 def dijkstra(
@@ -181,24 +201,25 @@ def dijkstra(
     )
 
 
-TIE_BREAKS = ("auto", "depth", "none")
+TIE_BREAKS = ("auto", "lifo", "depth", "none")
 
 
-def resolve_tie_break(tie_break: str, problem: Problem) -> bool:
-    """Whether to order equal ``f`` by larger ``g``.
+def resolve_tie_break(tie_break: str, problem: Problem) -> str:
+    """The tie-breaking rule to use among nodes of equal ``f``.
 
-    ``"auto"`` does so when every move costs the same (4-connected, or diagonal cost
-    1, and no cell costs): there ties are everywhere and breaking them toward the goal
-    saves most expansions. On octile grids it saves almost none and costs time per
-    expansion, so ``"auto"`` leaves them to the heap.
+    ``"none"`` leaves them in heap order; ``"lifo"`` takes the newest first (a push
+    climbs above equal keys: free, and since newer nodes are mostly deeper, most of
+    the benefit of ``"depth"``); ``"depth"`` takes the largest ``g`` first exactly
+    (a key offset where every ``f`` is an integer, otherwise a two-key heap, which
+    costs time per expansion). ``"auto"`` is ``"lifo"``. Measured with
+    ``benchmarks/bench_speed.py``: on open uniform-cost grids LIFO halves the
+    expansions; on octile and room maps it changes little either way.
     """
     if tie_break not in TIE_BREAKS:
         raise InvalidOption(
             f"unknown tie_break {tie_break!r}; choose one of {', '.join(TIE_BREAKS)}"
         )
-    if tie_break == "auto":
-        return problem.moves.uniform_steps and not problem.grid.has_cost
-    return tie_break == "depth"
+    return "lifo" if tie_break == "auto" else tie_break
 
 
 def astar(
@@ -212,8 +233,8 @@ def astar(
 ) -> PlanResult:
     """A* (``weight = 1``) or weighted A* (``weight = w > 1``: cost at most ``w`` x optimal).
 
-    ``tie_break`` orders nodes of equal ``f``: ``"depth"`` (larger ``g`` first),
-    ``"none"`` (heap order), or ``"auto"`` (depth when every move costs the same; see
+    ``tie_break`` orders nodes of equal ``f``: ``"lifo"`` (newest first), ``"depth"``
+    (larger ``g`` first), ``"none"`` (heap order), or ``"auto"`` (lifo; see
     :func:`resolve_tie_break`). It changes which optimal path is found and how many
     nodes are expanded, never the cost.
 
@@ -317,7 +338,7 @@ def distance_field(
             code = _core.best_first(
                 graph.mask, graph.cost, graph.has_cost, graph.wp, moves.diagonal_cost, -1,
                 ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ctr,
-                1.0, 0.0, 0, 0.0, False, 1 << 62, order, False,
+                1.0, 0.0, 0, 0.0, False, 0.0, 1 << 62, order, False,
             )
             if code != _core.GROW:
                 break
