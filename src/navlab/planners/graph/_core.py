@@ -321,6 +321,131 @@ def best_first(
 
 
 @njit(**_C)
+def bucket_first(
+    mask, has_cost, cost, wp, diag, goal,
+    g, parent, seen, gen, heads, pool_node, pool_next, ctr,
+    wg, wh, hkind, diag_k, stop_at, order, record,
+):  # pragma: no cover - compiled
+    """Best-first search with a bucket queue, for searches whose keys are integers.
+
+    Where every step costs an integer and the heuristic is integer-valued (unit
+    steps with manhattan, chebyshev or octile-with-diagonal-1), ``f`` takes integer
+    values, and a bucket per value (a stack: newest first, the LIFO tie-breaking of
+    the heap kernel) replaces the binary heap: O(1) per push and pop (Dial, 1969).
+    ``heads[f]`` is the first pool entry of bucket ``f``; entries are recycled
+    through a free list (``ctr[10]``, its length ``ctr[15]``); ``ctr[11]`` is the
+    lowest bucket that may be non-empty, ``ctr[12]`` the number of live entries,
+    ``ctr[13]`` the highest bucket used (so the driver can clear ``heads`` cheaply),
+    ``ctr[14]`` the pool entries ever used. Before each expansion it returns ``GROW``
+    unless the pool has room for 8 entries and ``heads`` for keys up to
+    ``ctr[13] + margin``, so an expansion is never cut short. ``has_cost`` must be
+    false.
+    """
+    goal_r = goal // wp
+    goal_c = goal - goal_r * wp
+    closed = gen + np.uint32(1)
+    nheads = heads.shape[0]
+    cap = pool_node.shape[0]
+    off, step = _offsets(wp, diag)
+    expanded = ctr[1]
+    generated = ctr[2]
+    n_open = ctr[3]
+    peak = ctr[4]
+    n_order = ctr[5]
+    free_list = ctr[10]
+    low = ctr[11]
+    live = ctr[12]
+    high = ctr[13]
+    n_pool = ctr[14]
+    n_free = ctr[15]
+    margin = np.int64(2.0 * (wg + wh) + 2.0)
+    use_h = wh != 0.0
+    status = EXHAUSTED
+    while live > 0:
+        if expanded >= stop_at:
+            status = PAUSED
+            break
+        if (cap - n_pool) + n_free < 8 or high + margin >= nheads:
+            status = GROW
+            break
+        while heads[low] < 0:
+            low += 1
+        e = heads[low]
+        heads[low] = pool_next[e]
+        cur = pool_node[e]
+        pool_next[e] = free_list
+        free_list = e
+        n_free += 1
+        live -= 1
+        if seen[cur] == closed:
+            continue
+        seen[cur] = closed
+        expanded += 1
+        n_open -= 1
+        if record:
+            order[n_order] = cur
+            n_order += 1
+        if cur == goal:
+            status = FOUND
+            break
+        m = mask[cur]
+        gcur = g[cur]
+        r = cur // wp
+        c = cur - r * wp
+        for j in range(MASK_COUNT[m]):
+            k = MASK_DIRS[m, j]
+            nb = cur + off[k]
+            s = seen[nb]
+            if s == closed:
+                continue
+            ng = gcur + step[k]
+            if s == gen:
+                if ng >= g[nb]:
+                    continue
+            f = wg * ng
+            if use_h:
+                dr = r + DR[k] - goal_r
+                dc = c + DC[k] - goal_c
+                f += wh * heuristic(hkind, abs(dr), abs(dc), diag_k)
+            key = np.int64(f + 0.5)
+            if s != gen:
+                seen[nb] = gen
+                n_open += 1
+                if n_open > peak:
+                    peak = n_open
+            g[nb] = ng
+            parent[nb] = cur
+            if free_list >= 0:
+                e = free_list
+                free_list = pool_next[e]
+                n_free -= 1
+            else:
+                e = n_pool
+                n_pool += 1
+            pool_node[e] = nb
+            pool_next[e] = heads[key]
+            heads[key] = e
+            live += 1
+            if key < low:
+                low = key
+            if key > high:
+                high = key
+            generated += 1
+    ctr[1] = expanded
+    ctr[2] = generated
+    ctr[3] = n_open
+    ctr[4] = peak
+    ctr[5] = n_order
+    ctr[10] = free_list
+    ctr[11] = low
+    ctr[12] = live
+    ctr[13] = high
+    ctr[14] = n_pool
+    ctr[15] = n_free
+    return status
+
+
+@njit(**_C)
 def breadth_first(
     mask, cost, has_cost, wp, diag, goal,
     g, parent, seen, gen, queue, ctr, stop_at, order, record,

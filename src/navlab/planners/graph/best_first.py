@@ -20,6 +20,7 @@ without ``g``), and it is literally how they run here: one compiled kernel,
 from __future__ import annotations
 
 import math
+import time
 from collections.abc import Mapping, Sequence
 from typing import Any
 
@@ -128,6 +129,10 @@ def best_first_search(
     s, t = graph.index(problem.start), graph.index(problem.goal)
     diag_k = diag_coefficient(problem.moves)
     run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
+    if tie_break == "lifo" and not problem.grid.has_cost and _integer_keys(
+        problem, heuristic, wg, wh
+    ):
+        return _bucket_search(problem, graph, run, hkind, diag_k, s, t, wg, wh, record, meta)
     lex, tie_eps = False, 0.0
     if tie_break == "lifo":
         tie_eps = -1.0  # the kernel's flag for LIFO pushes
@@ -171,6 +176,55 @@ def best_first_search(
         )
 
 
+def _bucket_search(
+    problem: Problem, graph: Any, run: SearchRun, hkind: int, diag_k: float, s: int, t: int,
+    wg: float, wh: float, record: bool, meta: dict[str, Any],
+) -> PlanResult:
+    """The same search on a bucket queue (integer keys; LIFO among equal ``f``)."""
+    ensure_compiled("bucket_first", lambda p: best_first_search(
+        Problem(p.grid, p.start, p.goal, MoveModel(connectivity=4)), wg=1.0, wh=1.0,
+        heuristic="manhattan", tie_break="lifo"))
+    run.t0 = time.perf_counter()
+    with graph.workspaces(1) as (ws,):
+        gen = ws.next_generation()
+        ctr = np.zeros(16, dtype=np.int64)
+        sr, sc = divmod(s, graph.wp)
+        tr, tc = divmod(t, graph.wp)
+        key0 = int(round(wh * float(_core.heuristic(hkind, abs(sr - tr), abs(sc - tc), diag_k))))
+        heads, pool_node, pool_next = ws.buckets(key0 + 64)
+        ws.g[s] = 0.0
+        ws.parent[s] = -1
+        ws.seen[s] = gen
+        heads[key0] = 0
+        pool_node[0], pool_next[0] = s, -1
+        ctr[2], ctr[3], ctr[4] = 1, 1, 1
+        ctr[10], ctr[11], ctr[12], ctr[13], ctr[14], ctr[15] = -1, key0, 1, key0, 1, 0
+        state = {"heads": heads, "node": pool_node, "next": pool_next}
+
+        def step(stop_at: int) -> int:
+            return int(_core.bucket_first(
+                graph.mask, False, graph.cost, graph.wp, problem.moves.diagonal_cost, t,
+                ws.g, ws.parent, ws.seen, gen, state["heads"], state["node"], state["next"],
+                ctr, float(wg), float(wh), hkind, diag_k, stop_at, run.order, record,
+            ))
+
+        def grow() -> None:
+            ws.grow_buckets(int(ctr[13]) + 64 + int(4 * (wg + wh)))
+            state["heads"], state["node"], state["next"] = ws.buckets(0)
+
+        try:
+            status = drive(run.clock, lambda: int(ctr[1]), step, grow)
+        finally:
+            state["heads"][: int(ctr[13]) + 1] = -1  # leave the buckets empty for reuse
+        path = None
+        if status is PlanStatus.FOUND:
+            path = trace(ws.parent, t, np.empty(int(ctr[1]) + 2, dtype=np.int32))
+        return run.result(
+            status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
+            max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
+        )
+
+
 def _integer_keys(problem: Problem, heuristic: str, wg: float, wh: float) -> bool:
     """Whether every ``f = wg g + wh h`` of this search is an integer."""
     m = problem.moves
@@ -186,6 +240,8 @@ def dijkstra(
 ) -> PlanResult:
     """Dijkstra's algorithm: best-first on ``g`` alone; always optimal.
 
+    Where every step costs the same it runs on a bucket queue (Dial's algorithm).
+
     Examples
     --------
     >>> import numpy as np
@@ -197,7 +253,7 @@ def dijkstra(
     """
     return best_first_search(
         problem, wg=1.0, wh=0.0, heuristic="zero", algorithm="dijkstra",
-        budget=budget, record=record, optimal=True,
+        budget=budget, record=record, optimal=True, tie_break="lifo",
     )
 
 

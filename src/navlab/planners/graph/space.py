@@ -62,6 +62,33 @@ class Workspace:
         self.sec = np.empty(1024, dtype=np.float64)
         self.gen = np.uint32(0)
         self._queue: NDArray[np.int32] | None = None
+        self._heads: NDArray[np.int32] | None = None
+        self._pool_node: NDArray[np.int32] | None = None
+        self._pool_next: NDArray[np.int32] | None = None
+
+    def buckets(self, nheads: int) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]:
+        """Bucket-queue buffers (heads, all -1; entry nodes; entry links), kept for reuse.
+
+        ``heads`` has at least ``nheads`` slots; callers leave it all -1 when done.
+        """
+        if self._heads is None or self._heads.shape[0] < nheads:
+            self._heads = np.full(max(nheads, 1024), -1, dtype=np.int32)
+        if self._pool_node is None:
+            self._pool_node = np.empty(1024, dtype=np.int32)
+            self._pool_next = np.empty(1024, dtype=np.int32)
+        assert self._pool_next is not None
+        return self._heads, self._pool_node, self._pool_next
+
+    def grow_buckets(self, nheads: int) -> None:
+        """Make room for keys below ``nheads`` and double the entry pool."""
+        if self._heads is not None and self._heads.shape[0] < nheads:
+            old = self._heads
+            self._heads = np.full(max(nheads, 2 * old.shape[0]), -1, dtype=np.int32)
+            self._heads[: old.shape[0]] = old
+        if self._pool_node is not None and self._pool_next is not None:
+            n = 2 * self._pool_node.shape[0]
+            self._pool_node = np.resize(self._pool_node, n)
+            self._pool_next = np.resize(self._pool_next, n)
 
     def queue(self) -> NDArray[np.int32]:
         """An int32 buffer with one slot per cell (the BFS queue), allocated once."""
@@ -87,7 +114,8 @@ class Workspace:
     @property
     def nbytes(self) -> int:
         """Bytes held by this workspace."""
-        q = 0 if self._queue is None else self._queue.nbytes
+        q = sum(a.nbytes for a in (self._queue, self._heads, self._pool_node, self._pool_next)
+                if a is not None)
         return (
             self.g.nbytes + self.parent.nbytes + self.seen.nbytes
             + self.keys.nbytes + self.vals.nbytes + self.sec.nbytes + q
