@@ -480,7 +480,8 @@ def main() -> int:
                     "map": name, "problem": problem, "library": r["library"],
                     "queries": n, "median ms": f"{r['median_ms']:.3f}",
                     "x navlab A*": f"{r['ratio_to_navlab']:.2f}",
-                    "expanded": "" if r["expanded_median"] is None else f"{r['expanded_median']:.0f}",
+                    "expanded": ("" if r["expanded_median"] is None
+                                 else f"{r['expanded_median']:.0f}"),
                     "Mexp/s": "" if r["exp_per_s"] is None else f"{r['exp_per_s'] / 1e6:.2f}",
                     "build s": f"{r['build_s']:.2f}",
                     "peak MB": "" if r["peak_rss_mb"] is None else f"{r['peak_rss_mb']:.0f}",
@@ -544,10 +545,7 @@ def main() -> int:
                         (d["scipy_ms"] + d["scipy_build_ms"]) / d["navlab_ms"], True))
         if not d["same_distances"]:
             print(f"  MISMATCH: navlab and scipy distance fields differ on {m}")
-    mem_map = "random1024-20%" if "random1024-20%" in results["maps"] else next(iter(results["maps"]))
-    occ = benchmark_maps(False, None).get(mem_map)
-    if occ is None:
-        occ = random_map(1024, 0.2, 1024)
+    occ = random_map(1024, 0.2, 1024)
     mem = navlab_memory(occ, far_queries(occ, 6, 11))
     results["memory"] = mem
     targets.append(("working state bytes per cell <= 24", mem["state_bytes_per_cell"],
@@ -615,7 +613,8 @@ def plot(results, path: Path) -> Path:
         ax2 = fig.add_subplot(1, 2, 2)
         ax2.loglog(sc["sides"], sc["navlab_ms"], "o-",
                    label=f"navlab A* (k={sc['navlab_exponent']:.2f})")
-        ax2.loglog(sc["sides"], sc["peer_ms"], "s-", label=f"{sc['peer']} (k={sc['peer_exponent']:.2f})")
+        ax2.loglog(sc["sides"], sc["peer_ms"], "s-",
+                   label=f"{sc['peer']} (k={sc['peer_exponent']:.2f})")
         ax2.set_xlabel("map side (cells)")
         ax2.set_ylabel("median ms per query")
         ax2.set_title("scaling on random 20% maps, octile")

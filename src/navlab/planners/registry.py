@@ -104,6 +104,17 @@ def _load_builtin() -> None:
         importlib.import_module(module)
 
 
+def _ordered() -> list[PlannerSpec]:
+    """Built-in planners in the order of ``_BUILTIN``, then the others as registered.
+
+    The order does not depend on which module happened to be imported first.
+    """
+    rank = {m: i for i, m in enumerate(_BUILTIN)}
+    pos = {name: i for i, name in enumerate(_REGISTRY)}
+    return sorted(_REGISTRY.values(),
+                  key=lambda s: (rank.get(s.func.__module__, len(rank)), pos[s.name]))
+
+
 def get(name: str) -> PlannerSpec:
     """The spec registered as ``name``; :class:`UnknownAlgorithm` otherwise.
 
@@ -134,10 +145,10 @@ def names() -> list[str]:
     ['bfs', 'dfs', 'dijkstra', 'greedy', 'astar', 'bidirectional']
     """
     _load_builtin()
-    return list(_REGISTRY)
+    return [s.name for s in _ordered()]
 
 
 def specs() -> Iterator[PlannerSpec]:
     """All registered specs, in registration order."""
     _load_builtin()
-    return iter(list(_REGISTRY.values()))
+    return iter(_ordered())

@@ -45,8 +45,10 @@ DC = np.array([1, -1, 0, 0, 1, -1, 1, -1], dtype=np.int64)
 
 
 def _bit_table() -> tuple[np.ndarray, np.ndarray]:
-    """For each 8-bit move mask, its set bits in order: iterating over them avoids an
-    unpredictable branch per direction in the inner loop."""
+    """For each 8-bit move mask, its set bits in order.
+
+    Iterating over them avoids an unpredictable branch per direction in the inner loop.
+    """
     dirs = np.zeros((256, 8), dtype=np.int8)
     count = np.zeros(256, dtype=np.int8)
     for m in range(256):
@@ -180,7 +182,9 @@ def heap_pop_tie(keys, sec, vals, n):  # pragma: no cover - compiled
         c = 2 * i + 1
         if c >= n:
             break
-        if c + 1 < n and (keys[c + 1] < keys[c] or (keys[c + 1] == keys[c] and sec[c + 1] < sec[c])):
+        if c + 1 < n and (
+            keys[c + 1] < keys[c] or (keys[c + 1] == keys[c] and sec[c + 1] < sec[c])
+        ):
             c += 1
         if keys[c] > key or (keys[c] == key and sec[c] >= s):
             break
@@ -230,8 +234,9 @@ def best_first(
     where ties abound (uniform step costs). Where every ``f`` is an integer (unit
     steps, integer heuristic), ``tie_eps > 0`` does the same more cheaply: the key is
     ``f - tie_eps * g`` with ``tie_eps * g < 1/2``, so distinct ``f`` keep their order.
-    ``tie_eps < 0`` pushes above equal keys instead (newest first among ties). Counters live in locals during the loop
-    and go back to ``ctr`` when the kernel returns.
+    ``tie_eps < 0`` pushes above equal keys instead (newest first among ties).
+    Counters live in locals during the loop and go back to ``ctr`` when the kernel
+    returns.
     """
     goal_r = goal // wp
     goal_c = goal - goal_r * wp

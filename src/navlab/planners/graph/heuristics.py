@@ -32,11 +32,11 @@ from navlab.planners.graph import _core
 
 __all__ = [
     "HEURISTICS",
-    "resolve_heuristic",
     "diag_coefficient",
     "heuristic_code",
     "heuristic_distance",
     "is_admissible",
+    "resolve_heuristic",
 ]
 
 HEURISTICS: dict[str, int] = {

@@ -66,7 +66,9 @@ class Workspace:
         self._pool_node: NDArray[np.int32] | None = None
         self._pool_next: NDArray[np.int32] | None = None
 
-    def buckets(self, nheads: int) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]:
+    def buckets(
+        self, nheads: int
+    ) -> tuple[NDArray[np.int32], NDArray[np.int32], NDArray[np.int32]]:
         """Bucket-queue buffers (heads, all -1; entry nodes; entry links), kept for reuse.
 
         ``heads`` has at least ``nheads`` slots; callers leave it all -1 when done.
