@@ -190,7 +190,7 @@ def _bucket_search(
         ctr = np.zeros(16, dtype=np.int64)
         sr, sc = divmod(s, graph.wp)
         tr, tc = divmod(t, graph.wp)
-        key0 = round(wh * float(_core.heuristic(hkind, abs(sr - tr), abs(sc - tc), diag_k))))
+        key0 = round(wh * float(_core.heuristic(hkind, abs(sr - tr), abs(sc - tc), diag_k)))
         heads, pool_node, pool_next = ws.buckets(key0 + 64)
         ws.g[s] = 0.0
         ws.parent[s] = -1
