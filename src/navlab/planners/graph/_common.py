@@ -141,8 +141,13 @@ def path_cost(graph: GridGraph, path_idx: NDArray[np.int32]) -> float:
     return float(math.fsum(d.tolist()))
 
 
-def trace(parent: NDArray[np.int32], node: int, scratch: NDArray[np.int32]) -> NDArray[np.int32]:
-    """Parent chain from ``node`` back to the root (-1), as root-first indices."""
+def trace(parent: NDArray[np.int32], node: int, g: float, expanded: int) -> NDArray[np.int32]:
+    """Parent chain from ``node`` back to the root (-1), as root-first indices.
+
+    Every move costs at least 1, so the chain has at most ``g + 1`` nodes (and at
+    most ``expanded + 1``): the buffer is sized by the path, never by the map.
+    """
+    scratch = np.empty(min(int(g), int(expanded)) + 2, dtype=np.int32)
     n = _core.trace_parents(parent, node, scratch)
     return scratch[:n][::-1].copy()
 

@@ -169,7 +169,7 @@ def best_first_search(
         status = drive(run.clock, lambda: int(ctr[1]), step, ws.grow_heap)
         path = None
         if status is PlanStatus.FOUND:
-            path = trace(ws.parent, t, np.empty(int(ctr[1]) + 2, dtype=np.int32))
+            path = trace(ws.parent, t, ws.g[t], int(ctr[1]))
         return run.result(
             status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
@@ -218,7 +218,7 @@ def _bucket_search(
             state["heads"][: int(ctr[13]) + 1] = -1  # leave the buckets empty for reuse
         path = None
         if status is PlanStatus.FOUND:
-            path = trace(ws.parent, t, np.empty(int(ctr[1]) + 2, dtype=np.int32))
+            path = trace(ws.parent, t, ws.g[t], int(ctr[1]))
         return run.result(
             status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,

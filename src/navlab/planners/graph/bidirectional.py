@@ -111,8 +111,8 @@ def bidirectional_astar(
         path = None
         if status is PlanStatus.FOUND:
             u, v = int(ctr_f[7]), int(ctr_f[8])
-            head = trace(fw.parent, u, np.empty(int(ctr_f[1]) + 2, dtype=np.int32))
-            tail = trace(rv.parent, v, np.empty(int(ctr_r[1]) + 2, dtype=np.int32))[::-1]
+            head = trace(fw.parent, u, fw.g[u], int(ctr_f[1]))
+            tail = trace(rv.parent, v, rv.g[v], int(ctr_r[1]))[::-1]
             path = np.concatenate([head, tail])
         return run.result(
             status, path,

@@ -108,7 +108,7 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
         status = drive(run.clock, lambda: int(ctr[1]), step, ws.grow_heap)
         path = None
         if status is PlanStatus.FOUND:
-            jumps = trace(ws.parent, t, np.empty(int(ctr[1]) + 2, dtype=np.int32))
+            jumps = trace(ws.parent, t, ws.g[t], int(ctr[1]))
             r0, c0 = divmod(int(s), graph.wp)
             r1, c1 = divmod(int(t), graph.wp)
             # every cell of the path: at most the octile span of each segment

@@ -88,7 +88,7 @@ def _uninformed(
         status = drive(run.clock, lambda: int(ctr[1]), step, grow)
         path = None
         if status is PlanStatus.FOUND:
-            path = trace(ws.parent, t, np.empty(int(ctr[1]) + 2, dtype=np.int32))
+            path = trace(ws.parent, t, ws.g[t], int(ctr[1]))
         return run.result(
             status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
