@@ -102,3 +102,72 @@ def random_occupancy(rng, h, w, density):
 def free_cells(occ):
     ys, xs = np.nonzero(~occ)
     return list(zip(xs.tolist(), ys.tolist(), strict=True))
+
+
+# ---------------------------------------------------------------- C-space references
+# Written from the definitions, sharing nothing with navlab.cspace: an obstacle cell is
+# the closed square [x - 1/2, x + 1/2] x [y - 1/2, y + 1/2]; a cell's clearance is the
+# distance from its centre to the nearest such square (or to the outside of the map
+# when the edge is a wall); the robot's disc at a cell touches an obstacle iff that
+# distance is at most the radius.
+
+def square_clearance(occ, edge_is_wall=False):
+    """Clearance (cells) of every cell, by trying every obstacle cell."""
+    h, w = occ.shape
+    out = np.full((h, w), np.inf)
+    obstacles = list(zip(*np.nonzero(occ), strict=True))
+    for y in range(h):
+        for x in range(w):
+            best = math.inf
+            for oy, ox in obstacles:
+                dx = max(abs(x - ox) - 0.5, 0.0)
+                dy = max(abs(y - oy) - 0.5, 0.0)
+                best = min(best, math.hypot(dx, dy))
+            if edge_is_wall:
+                best = min(best, x + 0.5, y + 0.5, w - 0.5 - x, h - 0.5 - y)
+            out[y, x] = best
+    return out
+
+
+def disc_inflate(occ, radius_cells, edge_is_wall=False):
+    """Blocked cells for a round robot: the disc around the cell centre touches an obstacle."""
+    c = square_clearance(occ, edge_is_wall)
+    return occ | (c <= radius_cells + 1e-9)
+
+
+def point_clearance(points, occ, edge_is_wall=False):
+    """Distance from each point (continuous cell coordinates) to the nearest obstacle square."""
+    pts = np.asarray(points, dtype=float)
+    ys, xs = np.nonzero(occ)
+    best = np.full(len(pts), np.inf)
+    for ox, oy in zip(xs, ys, strict=True):
+        dx = np.maximum(np.abs(pts[:, 0] - ox) - 0.5, 0.0)
+        dy = np.maximum(np.abs(pts[:, 1] - oy) - 0.5, 0.0)
+        best = np.minimum(best, np.hypot(dx, dy))
+    if edge_is_wall:
+        h, w = occ.shape
+        best = np.minimum.reduce([best, pts[:, 0] + 0.5, pts[:, 1] + 0.5,
+                                  w - 0.5 - pts[:, 0], h - 0.5 - pts[:, 1]])
+    return best
+
+
+def sample(points, step):
+    """Points along a polyline at most ``step`` apart (vertices included)."""
+    p = np.asarray(points, dtype=float)
+    out = [p[:1]]
+    for a, b in itertools.pairwise(p):
+        k = max(math.ceil(math.hypot(*(b - a)) / step), 1)
+        t = np.arange(1, k + 1)[:, None] / k
+        out.append(a + t * (b - a))
+    return np.concatenate(out)
+
+
+def sampled_collision(points, blocked, step=0.01):
+    """First sample of the polyline (every ``step`` cells) that lies in a blocked or off-map cell."""
+    s = sample(points, step)
+    cells = np.floor(s + 0.5).astype(int)
+    h, w = blocked.shape
+    for (x, y), q in zip(cells, s, strict=True):
+        if not (0 <= x < w and 0 <= y < h) or blocked[y, x]:
+            return tuple(q)
+    return None

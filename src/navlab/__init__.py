@@ -26,11 +26,24 @@ from navlab.core import (
 )
 from navlab.io import load_map, read_scenarios, save_map
 from navlab.planners import compare, plan, registry
+from navlab.planners.graph.best_first import distance_field
 
 __version__ = "0.1.0"
 
+# Robot planning pulls in scipy.ndimage: loaded on first use, not with ``import navlab``.
+_LAZY = {"CSpace": "navlab.cspace", "inflate": "navlab.cspace", "plan_robot": "navlab.cspace"}
+
+
+def __getattr__(name: str) -> object:
+    if name in _LAZY:
+        import importlib
+
+        return getattr(importlib.import_module(_LAZY[name]), name)
+    raise AttributeError(f"module 'navlab' has no attribute {name!r}")
+
 __all__ = [
     "Budget",
+    "CSpace",
     "GoalInvalid",
     "GridMap",
     "InvalidOption",
@@ -44,8 +57,11 @@ __all__ = [
     "UnknownAlgorithm",
     "__version__",
     "compare",
+    "distance_field",
+    "inflate",
     "load_map",
     "plan",
+    "plan_robot",
     "read_scenarios",
     "registry",
     "save_map",

@@ -5,6 +5,8 @@
   International University, chapter 4), with the figures and paths it reports.
 * MovingAI's ``arena.map`` (Dragon Age: Origins) with its scenario file and published
   optimal lengths.
+* The robot scenario ``arena`` (:func:`arena_room`): a 3 m x 3 m room with a 0.5 m
+  block at its centre, for a round robot planning in metres (not MovingAI's arena).
 """
 
 from __future__ import annotations
@@ -23,7 +25,10 @@ from navlab.core.problem import MoveModel
 __all__ = [
     "MOVINGAI_MODEL",
     "STUDY_MODEL",
+    "RobotScenario",
     "StudyScenario",
+    "arena_room",
+    "builtin_map",
     "data_path",
     "movingai_arena",
     "study_scenarios",
@@ -123,3 +128,90 @@ def movingai_arena() -> tuple[GridMap, list[Any]]:
     from navlab.io import load_map, read_scenarios
 
     return load_map(data_path("arena.map")), read_scenarios(data_path("arena.map.scen"))
+
+
+@dataclass(frozen=True)
+class RobotScenario:
+    """A map in metres with a round robot and a query in world coordinates.
+
+    Attributes
+    ----------
+    name : str
+        Scenario name (``"arena"``).
+    grid : GridMap
+        The map (with a resolution and an origin).
+    radius : float
+        Robot radius, metres.
+    start_xy, goal_xy : (float, float)
+        The query, metres, world frame.
+    obstacles_xy : tuple of (x0, y0, x1, y1)
+        The obstacles inside the room as world rectangles (metres), for checks that
+        measure distances independently of the grid.
+    description : str
+    """
+
+    name: str
+    grid: GridMap
+    radius: float
+    start_xy: tuple[float, float]
+    goal_xy: tuple[float, float]
+    obstacles_xy: tuple[tuple[float, float, float, float], ...]
+    description: str
+
+
+def arena_room() -> RobotScenario:
+    """The robot scenario ``arena``: a 3 m room, a 0.5 m block at its centre.
+
+    The room spans ``[0, 3] x [0, 3]`` m in the world frame at 0.05 m per cell; its
+    walls are a ring of obstacle cells just outside it (so the map is 62 x 62 cells
+    with origin ``(-0.05, -0.05)``), and the block covers ``[1.25, 1.75]`` m on both
+    axes. A robot of radius 0.15 m goes from ``(0.25, 0.25)`` to ``(2.75, 2.75)``.
+
+    Examples
+    --------
+    >>> sc = arena_room()
+    >>> sc.grid.shape, sc.grid.resolution, sc.radius, sc.start_xy, sc.goal_xy
+    ((62, 62), 0.05, 0.15, (0.25, 0.25), (2.75, 2.75))
+    >>> int(sc.grid.occupancy[1:-1, 1:-1].sum())      # the block: 10 x 10 cells
+    100
+    """
+    occ = np.zeros((62, 62), dtype=bool)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = True
+    occ[26:36, 26:36] = True
+    grid = GridMap.from_occupancy(occ, resolution=0.05, origin=(-0.05, -0.05, 0.0),
+                                  name="arena room")
+    return RobotScenario(
+        name="arena",
+        grid=grid,
+        radius=0.15,
+        start_xy=(0.25, 0.25),
+        goal_xy=(2.75, 2.75),
+        obstacles_xy=((1.25, 1.25, 1.75, 1.75),),
+        description="3 m x 3 m room, 0.5 m x 0.5 m block at the centre, resolution "
+        "0.05 m, robot radius 0.15 m",
+    )
+
+
+#: Built-in maps the command line accepts as ``builtin:NAME`` in place of a file.
+BUILTIN_MAPS = ("arena",)
+
+
+def builtin_map(name: str) -> GridMap:
+    """A built-in map by name (``navlab plan builtin:arena ...``).
+
+    Examples
+    --------
+    >>> builtin_map("arena").shape
+    (62, 62)
+    >>> builtin_map("room")
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.InvalidOption: unknown built-in map 'room'; choose one of arena
+    """
+    from navlab.core.errors import InvalidOption
+
+    if name == "arena":
+        return arena_room().grid
+    raise InvalidOption(
+        f"unknown built-in map {name!r}; choose one of {', '.join(BUILTIN_MAPS)}"
+    )

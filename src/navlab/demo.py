@@ -6,6 +6,8 @@
    figures beside ours and, where they differ, the reason, worked out from the map.
 2. MovingAI's arena map: every planner on scenario lines across the buckets, and A*
    on every line against the published optimal lengths.
+3. The robot scenario ``arena`` (a 3 m room, not MovingAI's map): the shortest and the
+   safest path of a round robot, raw and post-processed, with lengths and clearances.
 
 Every number printed is computed in this run; nothing is copied from the study except
 the figures shown in its "study" column.
@@ -34,7 +36,7 @@ from navlab.planners import registry
 from navlab.planners.api import compare
 from navlab.report import format_table
 
-__all__ = ["DemoReport", "explain_study", "run_demo"]
+__all__ = ["DemoReport", "explain_study", "robot_arena_section", "run_demo"]
 
 Echo = Callable[[str], None]
 
@@ -223,9 +225,99 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
                     f"{longest.start} -> {longest.goal}, published optimum {longest.optimal:.4f}")
     report.files.append(png)
     say()
+    robot_arena_section(out, say, report)
     md = out / "report.md"
     text = "# navlab demo\n\n```\n" + "\n".join(report.sections) + "\n```\n"
     atomic_write({md: text.encode()})
     report.files.append(md)
     say("wrote: " + ", ".join(str(p) for p in report.files))
     return report
+
+
+def robot_arena_section(out: Path, say: Echo, report: DemoReport) -> None:
+    """The robot scenario ``arena``: shortest and safest paths in metres, side by side.
+
+    Plans each objective for the round robot, post-processes the shortest and the
+    safest path (line-of-sight shortcut, smoothing, 0.25 m waypoint spacing), prints
+    lengths and clearances, and draws both in ``robot-arena.png``.
+    """
+    from navlab.builtin import arena_room
+    from navlab.cspace import OBJECTIVES, CSpace, plan_in_space
+    from navlab.geometry import polyline_box_distance
+    from navlab.path import postprocess
+    from navlab.viz.robot import plot_robot_plans
+
+    sc = arena_room()
+    space = CSpace(sc.grid, sc.radius)
+    say(f"== Robot scenario \"{sc.name}\": {sc.description}; start "
+        f"({sc.start_xy[0]:g}, {sc.start_xy[1]:g}) m, goal ({sc.goal_xy[0]:g}, "
+        f"{sc.goal_xy[1]:g}) m")
+    say("   clearance = distance from the robot's centre to the nearest obstacle edge "
+        "(walls included); 'block' = to the central block")
+    plans = {o: plan_in_space(space, sc.start_xy, sc.goal_xy, objective=o, world=True)
+             for o in OBJECTIVES}
+    block = sc.obstacles_xy[0]
+
+    def m3(v: float | None) -> str:
+        return "-" if v is None else f"{v:.3f}"
+
+    head = ["objective", "path", "waypoints", "length m", "min clearance m",
+            "mean clearance m", "from block m", "max turn deg", "expanded"]
+    rows = []
+    processed = {}
+    for name, p in plans.items():
+        m = p.metrics
+        assert m is not None
+        rows.append([name, "planned", str(m.waypoints), m3(m.length_m), m3(m.min_clearance_m),
+                     m3(m.mean_clearance_m), m3(polyline_box_distance(p.path_xy, block)),
+                     f"{m.max_turn_deg:.0f}", str(p.result.expanded)])
+        if name in ("shortest", "safest"):
+            pp = postprocess(p.result.path, space, shortcut_path=True, smooth=True,
+                             min_spacing_m=0.25, grid=p.planning_grid)
+            processed[name] = pp
+            pm = pp.metrics
+            assert pm is not None and pp.points_xy is not None
+            rows.append([name, "post-processed", str(pm.waypoints), m3(pm.length_m),
+                         m3(pm.min_clearance_m), m3(pm.mean_clearance_m),
+                         m3(polyline_box_distance(pp.points_xy, block)),
+                         f"{pm.max_turn_deg:.0f}", ""])
+    say(format_table(head, rows))
+    safest, shortest = plans["safest"], plans["shortest"]
+    assert safest.metrics is not None and shortest.metrics is not None
+    assert safest.metrics.length_m is not None and shortest.metrics.length_m is not None
+    res = sc.grid.resolution or 1.0
+    where = []
+    for role, cell in (("start", safest.result.start), ("goal", safest.result.goal)):
+        if math.isclose(space.clearance_cells[cell[1], cell[0]] * res, safest.bottleneck_m or 0):
+            where.append(role)
+    set_by = f", set by the {' and the '.join(where)}" if where else ""
+    say(f"   * shortest inflates the obstacles by the radius and minimises length; balanced "
+        f"adds {plans['balanced'].safety_weight:g} x the ROS-style safety cost "
+        f"(inflation_radius {plans['balanced'].inflation_radius:g} m, cost_scaling_factor "
+        f"{plans['balanced'].cost_scaling_factor:g}/m); safest first keeps the widest "
+        f"clearance any path can ({m3(safest.bottleneck_m)} m here{set_by}), then adds "
+        f"{safest.safety_weight:g} x the safety cost.")
+    say(f"   * the safest path keeps {polyline_box_distance(safest.path_xy, block):.3f} m from "
+        f"the block, the shortest {polyline_box_distance(shortest.path_xy, block):.3f} m; "
+        f"the safest is {safest.metrics.length_m - shortest.metrics.length_m:.3f} m longer "
+        f"as planned.")
+    say("   * post-processing: the fewest waypoints with line of sight in C-space (never "
+        "costlier under the objective's cost layer), gradient smoothing that never leaves "
+        "free C-space, then waypoints at least 0.25 m apart where line of sight allows.")
+    png = out / "robot-arena.png"
+    titles = []
+    for name in ("shortest", "safest"):
+        pm, xy = processed[name].metrics, processed[name].points_xy
+        assert pm is not None and xy is not None
+        titles.append(f"{name}: {m3(pm.length_m)} m, {pm.waypoints} waypoints\n"
+                      f"clearance min {m3(pm.min_clearance_m)} m, mean "
+                      f"{m3(pm.mean_clearance_m)} m; {m3(polyline_box_distance(xy, block))} m "
+                      "from the block")
+    plot_robot_plans(
+        [shortest, safest], png, processed=[processed["shortest"], processed["safest"]],
+        titles=titles,
+        suptitle=f"Robot scenario \"{sc.name}\": 3 m room, 0.5 m block, robot radius "
+        f"{sc.radius:g} m (dashed: planned cells; dots: post-processed waypoints)",
+    )
+    report.files.append(png)
+    say("")

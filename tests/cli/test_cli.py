@@ -176,7 +176,7 @@ def test_demo_writes_pictures_and_report(capsys, tmp_path):
     assert code == 0
     files = sorted(p.name for p in (tmp_path / "d").iterdir())
     assert files == sorted([
-        "movingai-arena.png", "report.md",
+        "movingai-arena.png", "report.md", "robot-arena.png",
         "study-scenario-1-movingai-model.png", "study-scenario-1-study-model.png",
         "study-scenario-2-movingai-model.png", "study-scenario-2-study-model.png",
     ])

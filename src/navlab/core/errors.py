@@ -12,6 +12,9 @@ Exit codes of the ``navlab`` command:
 1     no path exists between start and goal
 2     bad input: a file, option or value is wrong (this module)
 3     the search stopped at its budget (expansions or time)
+4     ``bench``: a planner that claims optimality missed a published optimum
+5     ``bench``: the run could not finish (a worker pool or cluster failed);
+      the rows already finished are stored, rerunning resumes
 130   interrupted (Ctrl-C)
 ====  ==========================================================
 """
@@ -26,6 +29,8 @@ __all__ = [
     "EXIT_INTERRUPTED",
     "EXIT_NO_PATH",
     "EXIT_OK",
+    "EXIT_RUN_FAILED",
+    "EXIT_VERIFY_FAILED",
     "GoalInvalid",
     "InvalidOption",
     "MapFormatError",
@@ -38,6 +43,8 @@ EXIT_OK = 0
 EXIT_NO_PATH = 1
 EXIT_BAD_INPUT = 2
 EXIT_BUDGET = 3
+EXIT_VERIFY_FAILED = 4
+EXIT_RUN_FAILED = 5
 EXIT_INTERRUPTED = 130
 
 

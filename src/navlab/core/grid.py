@@ -176,6 +176,20 @@ class GridMap:
         occ = fields.pop("occupancy")
         return GridMap(occ, **fields)
 
+    # ------------------------------------------------------------------ pickling
+    def __getstate__(self) -> dict[str, Any]:
+        # The derived-layer cache (search graphs, their locks and buffers) is not
+        # data: it is dropped, so a map that has been searched still pickles (Dask
+        # and process pools move maps between processes) and is rebuilt on use.
+        return {k: getattr(self, k) for k in self.__slots__ if k != "_cache"}
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        for key, value in state.items():
+            if isinstance(value, np.ndarray):
+                value.setflags(write=False)  # unpickled arrays come back writeable
+            setattr(self, key, value)
+        self._cache = {}
+
     # ---------------------------------------------------------------- properties
     @property
     def height(self) -> int:
@@ -293,3 +307,27 @@ class GridMap:
         col = np.floor(lx / res)
         row = self.height - 1 - np.floor(ly / res)
         return np.stack([col, row], axis=-1).astype(np.int64)
+
+    def world_to_point(self, xy: ArrayLike) -> NDArray[np.float64]:
+        """World points (metres) as continuous cell coordinates (no rounding).
+
+        Cell ``(i, j)`` is centred at ``(i, j)``, so ``world_to_cell`` is this rounded
+        to the nearest integers; :meth:`cell_to_world` is its inverse and accepts such
+        points too.
+
+        Examples
+        --------
+        >>> g = GridMap.from_occupancy(np.zeros((10, 20), bool), resolution=0.5)
+        >>> g.world_to_point((0.25, 0.25)).tolist()      # the bottom-left cell's centre
+        [0.0, 9.0]
+        >>> g.cell_to_world(g.world_to_point((3.1, 1.2))).round(9).tolist()
+        [3.1, 1.2]
+        """
+        res = self._require_resolution()
+        p = np.asarray(xy, dtype=np.float64)
+        ox, oy, yaw = self.origin
+        lx, ly = p[..., 0] - ox, p[..., 1] - oy
+        if yaw:
+            cs, sn = math.cos(yaw), math.sin(yaw)
+            lx, ly = cs * lx + sn * ly, -sn * lx + cs * ly
+        return np.stack([lx / res - 0.5, self.height - ly / res - 0.5], axis=-1)

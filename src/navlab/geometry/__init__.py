@@ -1,0 +1,31 @@
+"""Geometry on the grid: exact segment traversal, line of sight, collision checks, rays.
+
+One mechanism (:mod:`navlab.geometry.raycast`) answers "which cells does this segment
+touch?"; path simplification, smoothing, any-angle and sampling planners and the
+simulated range sensor all use it.
+"""
+
+from navlab.geometry.collision import (
+    first_collision,
+    path_free,
+    points_free,
+    polyline_box_distance,
+    sample_polyline,
+    segment_free,
+    segments_free,
+)
+from navlab.geometry.raycast import Traversal, cast_rays, first_blocked, traverse
+
+__all__ = [
+    "Traversal",
+    "cast_rays",
+    "first_blocked",
+    "first_collision",
+    "path_free",
+    "points_free",
+    "polyline_box_distance",
+    "sample_polyline",
+    "segment_free",
+    "segments_free",
+    "traverse",
+]
