@@ -268,12 +268,19 @@ def run_peer(peer: Peer, occ: np.ndarray, queries, grid: GridMap):
     base = _rss_reset()
     peer.setup(occ)
     model = OCTILE if peer.problem == "octile" else PYASTAR
-    peer.query(*queries[0])  # warm-up (JIT, caches)
+    try:
+        peer.query(*queries[0])  # warm-up (JIT, caches)
+    except Exception as e:  # a library that fails on this map is reported, not fatal
+        print(f"  {peer.name}: fails on this map ({type(e).__name__}: {str(e).strip()[:80]})")
     times, costs, expanded, problems = [], [], [], []
     t_start = time.perf_counter()
     for s, g in queries:
         t = time.perf_counter()
-        path = peer.query(s, g)
+        try:
+            path = peer.query(s, g)
+        except Exception as e:
+            path = None
+            problems.append(f"error {s}->{g}: {type(e).__name__}: {str(e).strip()[:80]}")
         times.append(time.perf_counter() - t)
         if path is None:
             costs.append(math.inf)

@@ -15,6 +15,8 @@ from typing import Any
 
 import click
 
+from navlab.cli.bench import bench, report
+from navlab.cli.robot import robot_options, robot_requested, run_robot_plan
 from navlab.core.errors import (
     EXIT_BAD_INPUT,
     EXIT_BUDGET,
@@ -35,8 +37,13 @@ def app() -> None:
     """Plan, compare and simulate mobile-robot paths on grid maps.
 
     Exit codes: 0 success (a path was found), 1 no path exists, 2 bad input,
-    3 the search stopped at its budget, 130 interrupted.
+    3 the search stopped at its budget, 4 bench: an optimal planner missed a
+    published optimum, 5 bench: a worker pool or cluster failed, 130 interrupted.
     """
+
+
+app.add_command(bench)  # navlab bench / navlab report: src/navlab/cli/bench.py
+app.add_command(report)
 
 
 # ---------------------------------------------------------------- shared options
@@ -59,9 +66,13 @@ def search_options(f: Any) -> Any:
     """The cost model, heuristic, budget and output options shared by plan and compare."""
     for opt in reversed([
         click.option("--heuristic", metavar="NAME", default=None,
-                     help="zero, manhattan, chebyshev, octile (default) or euclidean."),
+                     help="zero, manhattan, chebyshev, octile, euclidean, or auto "
+                     "(default: manhattan on 4-connected grids, octile on 8-connected)."),
         click.option("--weight", type=float, default=None,
                      help="A* heuristic weight w >= 1 (w > 1: weighted A*)."),
+        click.option("--tie-break", type=click.Choice(["auto", "lifo", "depth", "none"]),
+                     default=None, help="A*: among equal f, newest first ('lifo'), larger "
+                     "g first ('depth'), heap order ('none'); auto = lifo."),
         click.option("--connectivity", type=int, default=8, show_default=True,
                      help="4 or 8 neighbours."),
         click.option("--diagonal-cost", type=float, default=math.sqrt(2.0),
@@ -108,6 +119,10 @@ def parse_cell(text: str, flag: str) -> tuple[int, int]:
 def _load(path: Path, unknown: str) -> Any:
     from navlab.io import load_map
 
+    if str(path).startswith("builtin:"):  # e.g. builtin:arena, the robot room
+        from navlab.builtin import builtin_map
+
+        return builtin_map(str(path)[len("builtin:"):])
     return load_map(path, unknown=unknown)
 
 
@@ -165,20 +180,31 @@ def _map_dict(grid: Any, path: Path) -> dict[str, Any]:
 @click.option("--algorithm", "-a", default="astar", show_default=True, metavar="NAME",
               help="Planner name (see 'navlab planners').")
 @search_options
+@robot_options
 def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str | None,
-         weight: float | None, connectivity: int, diagonal_cost: float, corner_cutting: bool,
+         tie_break: str | None, weight: float | None, connectivity: int,
+         diagonal_cost: float, corner_cutting: bool,
          json_out: bool, plot: Path | None, max_expansions: int | None,
-         time_limit: float | None, unknown: str) -> int:
+         time_limit: float | None, unknown: str, **robot: Any) -> int:
     """Plan one path on MAP and print it.
 
     Exit 0 when a path was found, 1 when none exists (JSON is still printed), 2 on bad
     input, 3 when the budget ran out first.
+
+    With a robot option (--world, --radius, --objective, post-processing, --export)
+    it plans for a round robot: obstacles inflated by --radius metres, the objective's
+    safety costs, lengths and clearances in metres (see src/navlab/cli/robot.py).
     """
     from navlab.planners.api import plan as plan_path
 
-    s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting)
+    if tie_break is not None:
+        opts["tie_break"] = tie_break
     budget = _budget(max_expansions, time_limit)
+    if robot_requested(robot):
+        return run_robot_plan(map_file, start, goal, algorithm, opts, budget, json_out, plot,
+                              unknown, robot)
+    s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
     if plot is not None:
         _check_plot_path(plot)
     grid = _load(map_file, unknown)
@@ -232,7 +258,7 @@ def _print_result(r: PlanResult, grid: Any) -> None:
               help="Comma-separated planner names (default: every registered planner).")
 @search_options
 def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
-            heuristic: str | None, weight: float | None, connectivity: int,
+            heuristic: str | None, tie_break: str | None, weight: float | None, connectivity: int,
             diagonal_cost: float, corner_cutting: bool, json_out: bool, plot: Path | None,
             max_expansions: int | None, time_limit: float | None, unknown: str) -> int:
     """Run several planners on one problem: a table, and a picture with --plot.
@@ -251,6 +277,8 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
         for n in names:
             registry.get(n)
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting)
+    if tie_break is not None:
+        opts["tie_break"] = tie_break
     if plot is not None:
         _check_plot_path(plot)
     grid = _load(map_file, unknown)

@@ -12,6 +12,7 @@ from navlab.viz.plot import (
     plot_result,
     save_figure,
 )
+from navlab.viz.robot import plot_robot_plans
 
 __all__ = [
     "draw_map",
@@ -19,5 +20,6 @@ __all__ = [
     "expansion_image",
     "plot_comparison",
     "plot_result",
+    "plot_robot_plans",
     "save_figure",
 ]

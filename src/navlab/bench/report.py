@@ -1,0 +1,338 @@
+"""Reports of a benchmark database: tables (terminal, Markdown, CSV) and plots.
+
+Everything is computed from the rows of a :class:`~navlab.bench.store.ResultStore`:
+
+* the **summary**, one row per map and planner: queries, how many were solved,
+  mean and median search time, mean and median expansions, mean and worst
+  suboptimality (cost / published optimum, over solved queries), and, for planners
+  that claim optimality, how many costs matched the published optimum;
+* **suboptimality by bucket**, one row per map, planner and bucket (bucket =
+  ``floor(optimal / 4)`` in the MovingAI sets): queries, mean and worst
+  suboptimality, median time;
+* **plots**: search time and expansions against path length (the published optimal
+  length), one colour per planner: every query as a faint dot, and the medians per
+  bucket (per length quantile bin when there are more than 30 buckets) as a line.
+
+:func:`write_report` writes ``report.md``, ``summary.csv``, ``buckets.csv``,
+``time_vs_length.png`` and ``expanded_vs_length.png`` (each atomically).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import statistics
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+
+from navlab.bench.store import ResultStore
+from navlab.core.errors import InvalidOption, MapFormatError
+from navlab.io._common import PathArg, atomic_write
+from navlab.planners import registry
+from navlab.report import format_table
+
+if TYPE_CHECKING:  # matplotlib is imported when a plot is drawn, not for the tables
+    from matplotlib.figure import Figure
+
+__all__ = [
+    "BUCKET_COLUMNS",
+    "SUMMARY_COLUMNS",
+    "Report",
+    "bucket_table",
+    "load_rows",
+    "plot_against_length",
+    "summary_table",
+    "write_report",
+]
+
+SUMMARY_COLUMNS = ("map", "algorithm", "queries", "solved", "mean ms", "median ms",
+                   "mean expanded", "median expanded", "mean subopt", "max subopt",
+                   "optimum matched")
+BUCKET_COLUMNS = ("map", "algorithm", "bucket", "queries", "solved", "mean subopt",
+                  "max subopt", "median ms")
+
+Table = tuple[list[str], list[list[str]]]
+
+
+def load_rows(db: PathArg, *, run: str | None = None) -> tuple[list[dict[str, Any]],
+                                                             list[dict[str, Any]]]:
+    """The runs and result rows of a database (of one run, given a run-id prefix).
+
+    Raises
+    ------
+    MapFormatError
+        The file is missing or not a navlab results database.
+    InvalidOption
+        No run matches ``run``, or the database has no results.
+    """
+    if not Path(db).is_file():
+        raise MapFormatError(db, "no such file")
+    with ResultStore(db, create=False) as store:
+        runs = store.runs()
+        if run is not None:
+            runs = [r for r in runs if r["run_id"].startswith(run)]
+            if not runs:
+                raise InvalidOption(f"--run {run}: no run with that id in {db}")
+        rows = list(store.iter_rows([r["run_id"] for r in runs]))
+    if not rows:
+        raise InvalidOption(f"{db}: no benchmark results in it yet")
+    return runs, rows
+
+
+def _order(rows: Iterable[dict[str, Any]]) -> list[tuple[str, str]]:
+    rank = {n: i for i, n in enumerate(registry.names())}
+    keys = {(r["map"], r["algorithm"]) for r in rows}
+    return sorted(keys, key=lambda k: (k[0], rank.get(k[1], len(rank)), k[1]))
+
+
+def _f(v: float | None, digits: int) -> str:
+    if v is None or not math.isfinite(v):
+        return "-"
+    return f"{v:.{digits}f}"
+
+
+def _mean(xs: Sequence[float]) -> float | None:
+    return statistics.fmean(xs) if xs else None
+
+
+def _median(xs: Sequence[float]) -> float | None:
+    return statistics.median(xs) if xs else None
+
+
+def summary_table(rows: Sequence[dict[str, Any]]) -> Table:
+    """One row per map and planner (see the module docstring); strings, ready to print.
+
+    Examples
+    --------
+    >>> row = dict(map="a.map", algorithm="astar", status="found", time_ms=2.0,
+    ...            expanded=10, suboptimality=1.0, claims_optimal=1, matches_optimal=1,
+    ...            bucket=0)
+    >>> head, body = summary_table([row, {**row, "time_ms": 4.0, "expanded": 30}])
+    >>> dict(zip(head, body[0]))["median ms"], body[0][-1]
+    ('3.000', '2/2')
+    """
+    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    for r in rows:
+        groups.setdefault((r["map"], r["algorithm"]), []).append(r)
+    out = []
+    for key in _order(rows):
+        g = groups[key]
+        times = [r["time_ms"] for r in g]
+        exp = [float(r["expanded"]) for r in g]
+        subs = [r["suboptimality"] for r in g if r["suboptimality"] is not None]
+        solved = sum(r["status"] == "found" for r in g)
+        claimed = [r for r in g if r["claims_optimal"] and r["matches_optimal"] is not None]
+        matched = sum(int(r["matches_optimal"]) for r in claimed)
+        out.append([
+            key[0], key[1], str(len(g)), f"{solved}/{len(g)}",
+            _f(_mean(times), 3), _f(_median(times), 3),
+            _f(_mean(exp), 1), _f(_median(exp), 1),
+            _f(_mean(subs), 4), _f(max(subs) if subs else None, 4),
+            f"{matched}/{len(claimed)}" if claimed else "-",
+        ])
+    return list(SUMMARY_COLUMNS), out
+
+
+def bucket_table(rows: Sequence[dict[str, Any]]) -> Table:
+    """Suboptimality (and median time) by map, planner and bucket.
+
+    Examples
+    --------
+    >>> row = dict(map="a.map", algorithm="greedy", status="found", time_ms=1.0,
+    ...            suboptimality=1.5, bucket=3)
+    >>> bucket_table([row])[1]
+    [['a.map', 'greedy', '3', '1', '1/1', '1.5000', '1.5000', '1.000']]
+    """
+    groups: dict[tuple[str, str, int], list[dict[str, Any]]] = {}
+    for r in rows:
+        groups.setdefault((r["map"], r["algorithm"], int(r["bucket"])), []).append(r)
+    out = []
+    for m, a in _order(rows):
+        for b in sorted(k[2] for k in groups if k[0] == m and k[1] == a):
+            g = groups[(m, a, b)]
+            subs = [r["suboptimality"] for r in g if r["suboptimality"] is not None]
+            solved = sum(r["status"] == "found" for r in g)
+            out.append([m, a, str(b), str(len(g)), f"{solved}/{len(g)}",
+                        _f(_mean(subs), 4), _f(max(subs) if subs else None, 4),
+                        _f(_median([r["time_ms"] for r in g]), 3)])
+    return list(BUCKET_COLUMNS), out
+
+
+def _csv(table: Table) -> bytes:
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(table[0])
+    w.writerows(table[1])
+    return buf.getvalue().encode("utf-8")
+
+
+_METRICS = {
+    "time_ms": ("search time (ms)", "Search time against path length"),
+    "expanded": ("nodes expanded", "Expansions against path length"),
+}
+
+
+_MAX_BINS = 30
+
+
+def _binned_medians(x: np.ndarray, y: np.ndarray,
+                    bucket: np.ndarray) -> tuple[list[float], list[float]]:
+    """Medians of ``x`` and ``y`` per bucket, or per length bin when buckets are many.
+
+    With more than ``_MAX_BINS`` buckets (a long file: maze512 has about 1800) the
+    lengths are cut at quantiles into at most ``_MAX_BINS`` bins instead, so the
+    line stays readable.
+    """
+    keys = np.unique(bucket)
+    if len(keys) > _MAX_BINS:
+        edges = np.unique(np.quantile(x, np.linspace(0.0, 1.0, _MAX_BINS + 1)))
+        bucket = np.clip(np.searchsorted(edges, x, side="right") - 1, 0, len(edges) - 2)
+        keys = np.unique(bucket)
+    bx = [float(np.median(x[bucket == k])) for k in keys]
+    by = [float(np.median(y[bucket == k])) for k in keys]
+    return bx, by
+
+
+def plot_against_length(rows: Sequence[dict[str, Any]], metric: str = "time_ms") -> Figure:
+    """A figure of ``metric`` (``time_ms`` or ``expanded``) against path length.
+
+    The x axis is the published optimal length of each query; one colour per
+    planner; faint dots are single queries, lines the median per bucket. The y axis
+    is logarithmic (non-positive values are left out).
+
+    Examples
+    --------
+    >>> rows = [dict(algorithm="astar", optimal=float(i), bucket=i // 4, time_ms=0.1 * i,
+    ...              expanded=i) for i in range(1, 20)]
+    >>> fig = plot_against_length(rows, "expanded")
+    >>> fig.axes[0].get_ylabel()
+    'nodes expanded'
+    """
+    from matplotlib import colormaps
+    from matplotlib.figure import Figure
+
+    if metric not in _METRICS:
+        raise InvalidOption(f"metric must be one of {', '.join(_METRICS)}, got {metric!r}")
+    ylabel, title = _METRICS[metric]
+    fig = Figure(figsize=(7.5, 4.8), dpi=110, layout="constrained")
+    ax = fig.add_subplot()
+    rank = {n: i for i, n in enumerate(registry.names())}
+    algos = sorted({r["algorithm"] for r in rows}, key=lambda a: (rank.get(a, len(rank)), a))
+    cmap = colormaps["tab10"]
+    for i, algo in enumerate(algos):
+        sel = [r for r in rows if r["algorithm"] == algo and r[metric] is not None
+               and r[metric] > 0]
+        if not sel:
+            continue
+        x = np.array([r["optimal"] for r in sel], dtype=float)
+        y = np.array([r[metric] for r in sel], dtype=float)
+        color = cmap(i % 10)
+        alpha = min(0.5, max(0.04, 8.0 / math.sqrt(len(x))))  # fainter as dots pile up
+        ax.scatter(x, y, s=5, alpha=alpha, color=color, linewidths=0, rasterized=True)
+        bx, by = _binned_medians(x, y, np.array([r["bucket"] for r in sel]))
+        ax.plot(bx, by, color=color, linewidth=1.6, marker="o", markersize=2.5, label=algo)
+    ax.set_yscale("log")
+    ax.set_xlabel("path length (published optimum, cells)")
+    ax.set_ylabel(ylabel)
+    ax.set_title(title + " (dots: queries, lines: medians by length)", fontsize=10)
+    ax.grid(True, which="major", alpha=0.3)
+    if algos:
+        ax.legend(fontsize=8, loc="upper left", frameon=False)
+    return fig
+
+
+@dataclass
+class Report:
+    """What :func:`write_report` produced."""
+
+    summary: Table
+    buckets: Table
+    runs: list[dict[str, Any]]
+    mismatches: list[dict[str, Any]]
+    files: list[Path] = field(default_factory=list)
+    rows: int = 0
+
+    def text(self) -> str:
+        """The terminal version: runs, the summary table and the mismatches."""
+        lines = [_runs_line(r) for r in self.runs]
+        lines += ["", format_table(*self.summary)]
+        lines += _mismatch_lines(self.mismatches)
+        return "\n".join(lines)
+
+
+def _runs_line(r: dict[str, Any]) -> str:
+    state = "finished " + r["finished_at"] if r["finished_at"] else "unfinished"
+    return (f"run {r['run_id']}: {r['done']}/{r['total']} queries, "
+            f"started {r['started_at']}, {state}, navlab {r['navlab_version']}")
+
+
+def _mismatch_lines(rows: Sequence[dict[str, Any]], limit: int = 20) -> list[str]:
+    if not rows:
+        return []
+    n = len(rows)
+    out = ["", f"{n} {'query' if n == 1 else 'queries'} missed the published optimum:"]
+    for r in rows[:limit]:
+        got = "no path" if r["cost"] is None else f"cost {r['cost']:.8f}"
+        out.append(f"  {Path(r['scen']).name}:{r['line']} {r['algorithm']}: {got}, "
+                   f"published {r['optimal']:.8f} ({r['status']})")
+    if len(rows) > limit:
+        out.append(f"  ... and {len(rows) - limit} more")
+    return out
+
+
+def _markdown(rep: Report, db: str) -> str:
+    parts = [f"# Benchmark report: {Path(db).name}", ""]
+    parts += [f"- {_runs_line(r)}" for r in rep.runs]
+    parts += ["", "## Summary per map and planner", "",
+              format_table(*rep.summary, markdown=True), ""]
+    if rep.mismatches:
+        parts += ["## Published optima missed", "", *(
+            ln.strip() for ln in _mismatch_lines(rep.mismatches, limit=200)[2:]), ""]
+    parts += ["## Suboptimality by bucket", "",
+              format_table(*rep.buckets, markdown=True), "",
+              "## Plots", "", "![time](time_vs_length.png)", "",
+              "![expanded](expanded_vs_length.png)", ""]
+    return "\n".join(parts)
+
+
+def write_report(db: PathArg, out: PathArg, *, run: str | None = None) -> Report:
+    """Summarize a benchmark database into ``out``: Markdown, CSV and plots.
+
+    Parameters
+    ----------
+    db : path
+        The SQLite file ``navlab bench --db`` wrote.
+    out : path
+        Folder for the files (created).
+    run : str, optional
+        Only the run whose id starts with this; default every run in the file.
+
+    Returns
+    -------
+    Report
+        The tables, the runs covered, the missed optima and the files written.
+    """
+    from navlab.viz import save_figure
+
+    runs, rows = load_rows(db, run=run)
+    mism = [r for r in rows if r["matches_optimal"] == 0]
+    rep = Report(summary_table(rows), bucket_table(rows), runs, mism, rows=len(rows))
+    target = Path(out)
+    if target.exists() and not target.is_dir():
+        raise InvalidOption(f"--out {target}: exists and is not a folder")
+    target.mkdir(parents=True, exist_ok=True)
+    files: dict[PathArg, bytes] = {
+        target / "report.md": _markdown(rep, str(db)).encode("utf-8"),
+        target / "summary.csv": _csv(rep.summary),
+        target / "buckets.csv": _csv(rep.buckets),
+    }
+    atomic_write(files)
+    rep.files.extend(Path(p) for p in files)
+    for metric, name in (("time_ms", "time_vs_length.png"), ("expanded", "expanded_vs_length.png")):
+        rep.files.append(save_figure(plot_against_length(rows, metric), target / name))
+    return rep
