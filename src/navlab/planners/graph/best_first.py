@@ -144,16 +144,12 @@ def best_first_search(
         else:
             lex = True
     with graph.workspaces(1) as (ws,):
-        gen = ws.next_generation()
-        ctr = np.zeros(16, dtype=np.int64)
-        ws.g[s] = 0.0
-        ws.parent[s] = -1
-        ws.seen[s] = gen
+        gen, ctr = ws.begin(s)
         wr, wc = divmod(t, graph.wp)
         sr, sc = divmod(s, graph.wp)
         h0 = float(_core.heuristic(hkind, abs(sr - wr), abs(sc - wc), diag_k))
         ws.keys[0], ws.vals[0], ws.sec[0] = wh * h0, s, 0.0
-        ctr[0], ctr[2], ctr[3], ctr[4] = 1, 1, 1, 1
+        ctr[0] = 1  # heap size
 
         def step(stop_at: int) -> int:
             return int(
@@ -186,18 +182,13 @@ def _bucket_search(
         heuristic="manhattan", tie_break="lifo"))
     run.t0 = time.perf_counter()
     with graph.workspaces(1) as (ws,):
-        gen = ws.next_generation()
-        ctr = np.zeros(16, dtype=np.int64)
+        gen, ctr = ws.begin(s)
         sr, sc = divmod(s, graph.wp)
         tr, tc = divmod(t, graph.wp)
         key0 = round(wh * float(_core.heuristic(hkind, abs(sr - tr), abs(sc - tc), diag_k)))
         heads, pool_node, pool_next = ws.buckets(key0 + 64)
-        ws.g[s] = 0.0
-        ws.parent[s] = -1
-        ws.seen[s] = gen
         heads[key0] = 0
         pool_node[0], pool_next[0] = s, -1
-        ctr[2], ctr[3], ctr[4] = 1, 1, 1
         ctr[10], ctr[11], ctr[12], ctr[13], ctr[14], ctr[15] = -1, key0, 1, key0, 1, 0
         state = {"heads": heads, "node": pool_node, "next": pool_next}
 
@@ -382,13 +373,9 @@ def distance_field(
     graph = grid_graph(grid, moves)
     s = graph.index(problem.start)
     with graph.workspaces(1) as (ws,):
-        gen = ws.next_generation()
-        ctr = np.zeros(16, dtype=np.int64)
-        ws.g[s] = 0.0
-        ws.parent[s] = -1
-        ws.seen[s] = gen
+        gen, ctr = ws.begin(s)
         ws.keys[0], ws.vals[0], ws.sec[0] = 0.0, s, 0.0
-        ctr[0], ctr[2], ctr[3], ctr[4] = 1, 1, 1, 1
+        ctr[0] = 1  # heap size
         order = np.empty(1, dtype=np.int32)
         while True:
             code = _core.best_first(

@@ -78,19 +78,16 @@ def bidirectional_astar(
     diag_k = diag_coefficient(problem.moves)
     run = SearchRun("bidirectional", problem, graph, budget, record, 2 * graph.n)
     with graph.workspaces(2) as (fw, rv):
-        gen_f, gen_r = fw.next_generation(), rv.next_generation()
-        ctr_f = np.zeros(16, dtype=np.int64)
-        ctr_r = np.zeros(16, dtype=np.int64)
+        gen_f, ctr_f = fw.begin(s)
+        gen_r, ctr_r = rv.begin(t)
         best = np.array([np.inf])
         sr, sc = divmod(s, graph.wp)
         tr, tc = divmod(t, graph.wp)
+        # both endpoints start with the same key: p_f(s) = h(s, t) / 2 = p_r(t)
         p_s = 0.5 * float(_core.heuristic(hkind, abs(sr - tr), abs(sc - tc), diag_k))
-        for ws, node, gen, ctr in ((fw, s, gen_f, ctr_f), (rv, t, gen_r, ctr_r)):
-            ws.g[node] = 0.0
-            ws.parent[node] = -1
-            ws.seen[node] = gen
+        for ws, node, ctr in ((fw, s, ctr_f), (rv, t, ctr_r)):
             ws.keys[0], ws.vals[0] = p_s, node
-            ctr[0], ctr[2], ctr[3], ctr[4] = 1, 1, 1, 1
+            ctr[0] = 1  # heap size
         ctr_f[9] = 2
 
         def step(stop_at: int) -> int:

@@ -90,13 +90,9 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
     diag_k = diag_coefficient(problem.moves)
     run = SearchRun("jps", problem, graph, budget, record, graph.n)
     with graph.workspaces(1) as (ws,):
-        gen = ws.next_generation()
-        ctr = np.zeros(16, dtype=np.int64)
-        ws.g[s] = 0.0
-        ws.parent[s] = -1
-        ws.seen[s] = gen
+        gen, ctr = ws.begin(s)
         ws.keys[0], ws.vals[0] = 0.0, s
-        ctr[0], ctr[2], ctr[3], ctr[4] = 1, 1, 1, 1
+        ctr[0] = 1  # heap size
 
         def step(stop_at: int) -> int:
             return int(_jps.jps(

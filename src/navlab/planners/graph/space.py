@@ -98,6 +98,20 @@ class Workspace:
             self._queue = np.empty(self.g.shape[0], dtype=np.int32)
         return self._queue
 
+    def begin(self, source: int) -> tuple[np.uint32, NDArray[np.int64]]:
+        """Start a query from padded cell ``source``: a new stamp, the source generated.
+
+        Returns the stamp and a fresh counter array (see :mod:`._core`) with the
+        source counted as generated and open.
+        """
+        gen = self.next_generation()
+        self.g[source] = 0.0
+        self.parent[source] = -1
+        self.seen[source] = gen
+        ctr = np.zeros(16, dtype=np.int64)
+        ctr[2] = ctr[3] = ctr[4] = 1
+        return gen, ctr
+
     def next_generation(self) -> np.uint32:
         """Advance the stamp (by 2: 'seen' and 'closed'); clear on wrap-around."""
         if int(self.gen) >= 0xFFFFFFF0:

@@ -11,8 +11,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
 from navlab.core.budget import Budget
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult, PlanStatus
@@ -51,12 +49,7 @@ def _uninformed(
     s, t = graph.index(problem.start), graph.index(problem.goal)
     run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
     with graph.workspaces(1) as (ws,):
-        gen = ws.next_generation()
-        ctr = np.zeros(16, dtype=np.int64)
-        ws.g[s] = 0.0
-        ws.parent[s] = -1
-        ws.seen[s] = gen
-        ctr[2], ctr[3], ctr[4] = 1, 1, 1
+        gen, ctr = ws.begin(s)
         if algorithm == "bfs":
             queue = ws.queue()
             queue[0] = s
