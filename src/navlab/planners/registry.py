@@ -86,6 +86,7 @@ def register(spec: PlannerSpec) -> PlannerSpec:
     if spec.name in _REGISTRY:
         raise ValueError(f"planner {spec.name!r} is already registered")
     _REGISTRY[spec.name] = spec
+    _ORDER_CACHE.clear()
     return spec
 
 
@@ -97,11 +98,18 @@ _BUILTIN = (
 )
 
 
+_LOADED: list[bool] = []
+_ORDER_CACHE: list[PlannerSpec] = []
+
+
 def _load_builtin() -> None:
     # Importing a planner module registers its planners; the order here is the
-    # order of listings and comparison tables.
+    # order of listings and comparison tables. Once per process.
+    if _LOADED:
+        return
     for module in _BUILTIN:
         importlib.import_module(module)
+    _LOADED.append(True)
 
 
 def _ordered() -> list[PlannerSpec]:
@@ -109,10 +117,13 @@ def _ordered() -> list[PlannerSpec]:
 
     The order does not depend on which module happened to be imported first.
     """
-    rank = {m: i for i, m in enumerate(_BUILTIN)}
-    pos = {name: i for i, name in enumerate(_REGISTRY)}
-    return sorted(_REGISTRY.values(),
-                  key=lambda s: (rank.get(s.func.__module__, len(rank)), pos[s.name]))
+    if not _ORDER_CACHE:
+        rank = {m: i for i, m in enumerate(_BUILTIN)}
+        pos = {name: i for i, name in enumerate(_REGISTRY)}
+        _ORDER_CACHE.extend(sorted(
+            _REGISTRY.values(),
+            key=lambda s: (rank.get(s.func.__module__, len(rank)), pos[s.name])))
+    return list(_ORDER_CACHE)
 
 
 def get(name: str) -> PlannerSpec:
