@@ -81,4 +81,4 @@ def test_pinned_expansion_counts_on_arena():
     assert got == PINNED, got
 
 
-PINNED = {"bfs": 1387, "dijkstra": 1786, "astar": 76, "greedy": 36, "bidirectional": 69}
+PINNED = {"bfs": 1387, "dijkstra": 1779, "astar": 76, "greedy": 36, "bidirectional": 69}

@@ -329,22 +329,27 @@ def best_first(
 def bucket_first(
     mask, has_cost, cost, wp, diag, goal,
     g, parent, seen, gen, heads, pool_node, pool_next, ctr,
-    wg, wh, hkind, diag_k, stop_at, order, record,
+    wg, wh, hkind, diag_k, margin, stop_at, order, record,
 ):  # pragma: no cover - compiled
-    """Best-first search with a bucket queue, for searches whose keys are integers.
+    """Best-first search with a bucket queue of unit-width buckets (``floor(f)``).
 
-    Where every step costs an integer and the heuristic is integer-valued (unit
-    steps with manhattan, chebyshev or octile-with-diagonal-1), ``f`` takes integer
-    values, and a bucket per value (a stack: newest first, the LIFO tie-breaking of
-    the heap kernel) replaces the binary heap: O(1) per push and pop (Dial, 1969).
+    Exact in two cases. Where every step costs an integer and the heuristic is
+    integer-valued (unit steps with manhattan, chebyshev or octile-with-diagonal-1),
+    ``f`` takes integer values and a bucket per value is an exact priority queue.
+    For Dijkstra (``wg = 1, wh = 0``) on any of navlab's graphs every move costs at
+    least 1, the bucket width: a node's best predecessor always lies in a lower
+    bucket, so each bucket can be settled in any order and every node is still
+    closed with its optimal ``g`` (Dial, 1969; Delta-stepping with Delta <= the
+    lightest edge). Buckets are stacks (newest first, the LIFO tie-breaking of the
+    heap kernel); push and pop are O(1).
     ``heads[f]`` is the first pool entry of bucket ``f``; entries are recycled
     through a free list (``ctr[10]``, its length ``ctr[15]``); ``ctr[11]`` is the
     lowest bucket that may be non-empty, ``ctr[12]`` the number of live entries,
     ``ctr[13]`` the highest bucket used (so the driver can clear ``heads`` cheaply),
     ``ctr[14]`` the pool entries ever used. Before each expansion it returns ``GROW``
     unless the pool has room for 8 entries and ``heads`` for keys up to
-    ``ctr[13] + margin``, so an expansion is never cut short. ``has_cost`` must be
-    false.
+    ``ctr[13] + margin`` (``margin`` bounds the key increase of one move), so an
+    expansion is never cut short.
     """
     goal_r = goal // wp
     goal_c = goal - goal_r * wp
@@ -363,7 +368,6 @@ def bucket_first(
     high = ctr[13]
     n_pool = ctr[14]
     n_free = ctr[15]
-    margin = np.int64(2.0 * (wg + wh) + 2.0)
     use_h = wh != 0.0
     status = EXHAUSTED
     while live > 0:
@@ -403,7 +407,10 @@ def bucket_first(
             s = seen[nb]
             if s == closed:
                 continue
-            ng = gcur + step[k]
+            if has_cost:
+                ng = gcur + step[k] * 0.5 * (cost[cur] + cost[nb])
+            else:
+                ng = gcur + step[k]
             if s == gen:
                 if ng >= g[nb]:
                     continue
@@ -412,7 +419,7 @@ def bucket_first(
                 dr = r + DR[k] - goal_r
                 dc = c + DC[k] - goal_c
                 f += wh * heuristic(hkind, abs(dr), abs(dc), diag_k)
-            key = np.int64(f + 0.5)
+            key = np.int64(f)  # floor: f >= 0
             if s != gen:
                 seen[nb] = gen
                 n_open += 1

@@ -129,9 +129,7 @@ def best_first_search(
     s, t = graph.index(problem.start), graph.index(problem.goal)
     diag_k = diag_coefficient(problem.moves)
     run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
-    if tie_break == "lifo" and not problem.grid.has_cost and _integer_keys(
-        problem, heuristic, wg, wh
-    ):
+    if tie_break == "lifo" and _buckets_exact(problem, graph, heuristic, wg, wh):
         return _bucket_search(problem, graph, run, hkind, diag_k, s, t, wg, wh, record, meta)
     lex, tie_eps = False, 0.0
     if tie_break == "lifo":
@@ -192,15 +190,18 @@ def _bucket_search(
         ctr[10], ctr[11], ctr[12], ctr[13], ctr[14], ctr[15] = -1, key0, 1, key0, 1, 0
         state = {"heads": heads, "node": pool_node, "next": pool_next}
 
+        margin = _bucket_margin(graph, wg, wh)
+
         def step(stop_at: int) -> int:
             return int(_core.bucket_first(
-                graph.mask, False, graph.cost, graph.wp, problem.moves.diagonal_cost, t,
-                ws.g, ws.parent, ws.seen, gen, state["heads"], state["node"], state["next"],
-                ctr, float(wg), float(wh), hkind, diag_k, stop_at, run.order, record,
+                graph.mask, graph.has_cost, graph.cost, graph.wp, problem.moves.diagonal_cost,
+                t, ws.g, ws.parent, ws.seen, gen, state["heads"], state["node"],
+                state["next"], ctr, float(wg), float(wh), hkind, diag_k, margin, stop_at,
+                run.order, record,
             ))
 
         def grow() -> None:
-            ws.grow_buckets(int(ctr[13]) + 64 + int(4 * (wg + wh)))
+            ws.grow_buckets(int(ctr[13]) + 2 * margin + 64)
             state["heads"], state["node"], state["next"] = ws.buckets(0)
 
         try:
@@ -214,6 +215,29 @@ def _bucket_search(
             status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
         )
+
+
+#: Above this largest cell cost, Dijkstra's unit-width buckets would be too many and
+#: too sparse; the heap serves.
+BUCKET_MAX_CELL_COST = 64.0
+
+
+def _buckets_exact(problem: Problem, graph: Any, heuristic: str, wg: float, wh: float) -> bool:
+    """Whether the unit-width bucket queue gives this search its exact answer.
+
+    Integer keys (unit steps, integer heuristic and weights) always; Dijkstra too on
+    any graph whose moves all cost at least 1 (all of navlab's), as long as cell
+    costs stay moderate (:data:`BUCKET_MAX_CELL_COST`).
+    """
+    if not problem.grid.has_cost and _integer_keys(problem, heuristic, wg, wh):
+        return True
+    return wg == 1.0 and wh == 0.0 and graph.max_cost <= BUCKET_MAX_CELL_COST
+
+
+def _bucket_margin(graph: Any, wg: float, wh: float) -> int:
+    """An upper bound on how much one move can raise a key (for the bucket array)."""
+    step = max(1.0, graph.moves.diagonal_cost)
+    return int(math.ceil((wg * graph.max_cost + wh) * step)) + 2
 
 
 def _integer_keys(problem: Problem, heuristic: str, wg: float, wh: float) -> bool:
@@ -231,7 +255,10 @@ def dijkstra(
 ) -> PlanResult:
     """Dijkstra's algorithm: best-first on ``g`` alone; always optimal.
 
-    Where every step costs the same it runs on a bucket queue (Dial's algorithm).
+    It runs on a bucket queue of unit-width buckets (Dial's algorithm): every move
+    costs at least 1, so that is exact on every navlab graph (see
+    :func:`navlab.planners.graph._core.bucket_first`), up to cell costs of
+    :data:`BUCKET_MAX_CELL_COST`, past which the binary heap serves.
 
     Examples
     --------
@@ -369,23 +396,38 @@ def distance_field(
     """
     moves = MoveModel(connectivity, diagonal_cost, corner_cutting)
     problem = Problem(grid, tuple(source), tuple(source), moves)  # type: ignore[arg-type]
-    ensure_compiled("best_first", lambda p: best_first_search(p, wg=1.0, wh=1.0))
     graph = grid_graph(grid, moves)
     s = graph.index(problem.start)
+    buckets = _buckets_exact(problem, graph, "zero", 1.0, 0.0)
+    ensure_compiled("bucket_first" if buckets else "best_first", lambda p: best_first_search(
+        p, wg=1.0, wh=0.0, heuristic="zero", tie_break="lifo" if buckets else "none"))
     with graph.workspaces(1) as (ws,):
         gen, ctr = ws.begin(s)
-        ws.keys[0], ws.vals[0], ws.sec[0] = 0.0, s, 0.0
-        ctr[0] = 1  # heap size
         order = np.empty(1, dtype=np.int32)
-        while True:
-            code = _core.best_first(
+        if buckets:
+            margin = _bucket_margin(graph, 1.0, 0.0)
+            heads, pool_node, pool_next = ws.buckets(64)
+            heads[0], pool_node[0], pool_next[0] = 0, s, -1
+            ctr[10], ctr[11], ctr[12], ctr[13], ctr[14], ctr[15] = -1, 0, 1, 0, 1, 0
+            try:
+                while _core.bucket_first(
+                    graph.mask, graph.has_cost, graph.cost, graph.wp, moves.diagonal_cost, -1,
+                    ws.g, ws.parent, ws.seen, gen, heads, pool_node, pool_next, ctr,
+                    1.0, 0.0, 0, 0.0, margin, 1 << 62, order, False,
+                ) == _core.GROW:
+                    ws.grow_buckets(int(ctr[13]) + 2 * margin + 64)
+                    heads, pool_node, pool_next = ws.buckets(0)
+            finally:
+                heads[: int(ctr[13]) + 1] = -1
+        else:
+            ws.keys[0], ws.vals[0], ws.sec[0] = 0.0, s, 0.0
+            ctr[0] = 1  # heap size
+            while _core.best_first(
                 graph.mask, graph.cost, graph.has_cost, graph.wp, moves.diagonal_cost, -1,
                 ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ctr,
-                1.0, 0.0, 0, 0.0, False, 0.0, 1 << 62, order, False,
-            )
-            if code != _core.GROW:
-                break
-            ws.grow_heap()
+                1.0, 0.0, 0, 0.0, False, -1.0, 1 << 62, order, False,
+            ) == _core.GROW:
+                ws.grow_heap()
         reached = (ws.seen == gen + 1).reshape(graph.hp, graph.wp)[1:-1, 1:-1]
         g = ws.g.reshape(graph.hp, graph.wp)[1:-1, 1:-1]
         return np.where(reached, g, np.inf)

@@ -167,6 +167,9 @@ class GridGraph:
         else:
             self.cost = np.ones(1, dtype=np.float64)
         self.n = self.hp * self.wp
+        free_cost = grid.cost[~grid.occupancy] if grid.cost is not None else None
+        #: the largest cell cost on a free cell (1 without a cost layer)
+        self.max_cost = float(free_cost.max()) if free_cost is not None and free_cost.size else 1.0
         self._spare: list[Workspace] = []
         self._free: NDArray[np.uint8] | None = None
         self._lock = threading.Lock()
