@@ -237,7 +237,7 @@ def _buckets_exact(problem: Problem, graph: Any, heuristic: str, wg: float, wh: 
 def _bucket_margin(graph: Any, wg: float, wh: float) -> int:
     """An upper bound on how much one move can raise a key (for the bucket array)."""
     step = max(1.0, graph.moves.diagonal_cost)
-    return int(math.ceil((wg * graph.max_cost + wh) * step)) + 2
+    return math.ceil((wg * graph.max_cost + wh) * step) + 2
 
 
 def _integer_keys(problem: Problem, heuristic: str, wg: float, wh: float) -> bool:
