@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import math
 import time
 from collections.abc import Callable
 from typing import Any
@@ -16,7 +15,7 @@ from navlab.core.result import PlanResult, PlanStatus
 from navlab.planners.graph import _core
 from navlab.planners.graph.space import GridGraph
 
-__all__ = ["SearchRun", "drive", "ensure_compiled", "path_length", "trivial_result"]
+__all__ = ["SearchRun", "drive", "ensure_compiled", "trace", "trivial_result"]
 
 _COMPILED: set[str] = set()
 
@@ -53,15 +52,6 @@ def drive(
             return PlanStatus.FOUND
         elif code == _core.EXHAUSTED:
             return PlanStatus.NO_PATH
-
-
-def path_length(path: NDArray[np.int64]) -> float:
-    """Geometric length (cells) of a path of (x, y) cells."""
-    if len(path) < 2:
-        return 0.0
-    d = np.abs(np.diff(path, axis=0))
-    diag = int(np.count_nonzero(d.sum(axis=1) == 2))
-    return float(len(d) - diag + diag * math.sqrt(2.0))
 
 
 class SearchRun:
@@ -102,9 +92,13 @@ class SearchRun:
         time_ms = (time.perf_counter() - self.t0) * 1e3
         kwargs: dict[str, Any] = {}
         if status is PlanStatus.FOUND and path_idx is not None:
-            path = self.graph.cells(path_idx)
+            g = self.graph
+            path, cost, length = _core.path_summary(
+                np.asarray(path_idx, dtype=np.int64), g.wp, g.moves.diagonal_cost, g.cost,
+                g.has_cost,
+            )
             path.setflags(write=False)
-            kwargs.update(path=path, cost=path_cost(self.graph, path_idx), length=path_length(path))
+            kwargs.update(path=path, cost=float(cost), length=float(length))
         order = None
         if self.record:
             order = self.graph.cells(self.order[:order_len])
@@ -125,20 +119,6 @@ class SearchRun:
             notes=notes,
             **kwargs,
         )
-
-
-def path_cost(graph: GridGraph, path_idx: NDArray[np.int32]) -> float:
-    """Sum of the move costs along a path of padded indices (the cost model's own sum)."""
-    if len(path_idx) < 2:
-        return 0.0
-    p = np.asarray(path_idx, dtype=np.int64)
-    step = np.abs(np.diff(p))
-    diag = (step != 1) & (step != graph.wp)
-    d = np.where(diag, graph.moves.diagonal_cost, 1.0)
-    if graph.has_cost:
-        c = graph.cost[p]
-        d = d * 0.5 * (c[:-1] + c[1:])
-    return float(math.fsum(d.tolist()))
 
 
 def trace(parent: NDArray[np.int32], node: int, g: float, expanded: int) -> NDArray[np.int32]:

@@ -670,3 +670,35 @@ def trace_parents(parent, node, out):  # pragma: no cover - compiled
         n += 1
         node = parent[node]
     return n
+
+
+@njit(**_C)
+def path_summary(path, wp, diag, cost, has_cost):  # pragma: no cover - compiled
+    """Cells ``(x, y)``, cost and geometric length of a path of padded indices, one pass.
+
+    The cost is the cost model's own sum of the moves (``d * (c_a + c_b) / 2`` with a
+    cost layer); the length counts straight steps 1 and diagonal steps sqrt 2.
+    """
+    n = path.shape[0]
+    cells = np.empty((n, 2), dtype=np.int64)
+    total = 0.0
+    straight = 0
+    diagonal = 0
+    for i in range(n):
+        r = path[i] // wp
+        cells[i, 0] = path[i] - r * wp - 1
+        cells[i, 1] = r - 1
+        if i > 0:
+            step = path[i] - path[i - 1]
+            if step < 0:
+                step = -step
+            d = 1.0
+            if step == 1 or step == wp:
+                straight += 1
+            else:
+                diagonal += 1
+                d = diag
+            if has_cost:
+                d *= 0.5 * (cost[path[i - 1]] + cost[path[i]])
+            total += d
+    return cells, total, straight + np.sqrt(2.0) * diagonal

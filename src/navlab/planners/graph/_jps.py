@@ -207,8 +207,14 @@ def jps(
 
 
 @njit(**_C)
-def fill_segments(jumps, wp, out):  # pragma: no cover - compiled
+def fill_segments(jumps, wp):  # pragma: no cover - compiled
     """Expand a chain of jump points (straight or diagonal segments) into every cell."""
+    total = 1
+    for i in range(1, jumps.shape[0]):
+        dr = abs(jumps[i] // wp - jumps[i - 1] // wp)
+        dc = abs(jumps[i] % wp - jumps[i - 1] % wp)
+        total += dr if dr > dc else dc
+    out = np.empty(total, dtype=np.int32)
     n = 0
     out[n] = jumps[0]
     n += 1
@@ -227,4 +233,4 @@ def fill_segments(jumps, wp, out):  # pragma: no cover - compiled
             x += step
             out[n] = x
             n += 1
-    return n
+    return out[:n]

@@ -12,8 +12,6 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
-import numpy as np
-
 from navlab.core.budget import Budget
 from navlab.core.errors import InvalidOption
 from navlab.core.problem import Problem
@@ -105,13 +103,7 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
         path = None
         if status is PlanStatus.FOUND:
             jumps = trace(ws.parent, t, ws.g[t], int(ctr[1]))
-            r0, c0 = divmod(int(s), graph.wp)
-            r1, c1 = divmod(int(t), graph.wp)
-            # every cell of the path: at most the octile span of each segment
-            jr, jc = np.divmod(jumps.astype(np.int64), graph.wp)
-            span = int(np.maximum(np.abs(np.diff(jr)), np.abs(np.diff(jc))).sum()) + 1
-            out = np.empty(max(span, abs(r1 - r0) + abs(c1 - c0) + 1), dtype=np.int32)
-            path = out[: _jps.fill_segments(jumps, graph.wp, out)].copy()
+            path = _jps.fill_segments(jumps, graph.wp)  # every cell between jump points
         return run.result(
             status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
