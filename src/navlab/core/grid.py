@@ -286,6 +286,19 @@ class GridMap:
             lx, ly = cs * lx - sn * ly, sn * lx + cs * ly
         return np.stack([ox + lx, oy + ly], axis=-1)
 
+    def _world_to_map_frame(
+        self, xy: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """World points in the map frame (origin undone, yaw undone), in cells."""
+        res = self._require_resolution()
+        p = np.asarray(xy, dtype=np.float64)
+        ox, oy, yaw = self.origin
+        lx, ly = p[..., 0] - ox, p[..., 1] - oy
+        if yaw:
+            cs, sn = math.cos(yaw), math.sin(yaw)
+            lx, ly = cs * lx + sn * ly, -sn * lx + cs * ly
+        return lx / res, ly / res
+
     def world_to_cell(self, xy: ArrayLike) -> NDArray[np.int64]:
         """The cells ``(x, y)`` that contain world points (metres); may lie off the map.
 
@@ -297,15 +310,9 @@ class GridMap:
         >>> g.world_to_cell(g.cell_to_world((7, 3))).tolist()
         [7, 3]
         """
-        res = self._require_resolution()
-        p = np.asarray(xy, dtype=np.float64)
-        ox, oy, yaw = self.origin
-        lx, ly = p[..., 0] - ox, p[..., 1] - oy
-        if yaw:
-            cs, sn = math.cos(yaw), math.sin(yaw)
-            lx, ly = cs * lx + sn * ly, -sn * lx + cs * ly
-        col = np.floor(lx / res)
-        row = self.height - 1 - np.floor(ly / res)
+        lx, ly = self._world_to_map_frame(xy)
+        col = np.floor(lx)
+        row = self.height - 1 - np.floor(ly)
         return np.stack([col, row], axis=-1).astype(np.int64)
 
     def world_to_point(self, xy: ArrayLike) -> NDArray[np.float64]:
@@ -323,11 +330,5 @@ class GridMap:
         >>> g.cell_to_world(g.world_to_point((3.1, 1.2))).round(9).tolist()
         [3.1, 1.2]
         """
-        res = self._require_resolution()
-        p = np.asarray(xy, dtype=np.float64)
-        ox, oy, yaw = self.origin
-        lx, ly = p[..., 0] - ox, p[..., 1] - oy
-        if yaw:
-            cs, sn = math.cos(yaw), math.sin(yaw)
-            lx, ly = cs * lx + sn * ly, -sn * lx + cs * ly
-        return np.stack([lx / res - 0.5, self.height - ly / res - 0.5], axis=-1)
+        lx, ly = self._world_to_map_frame(xy)
+        return np.stack([lx - 0.5, self.height - ly - 0.5], axis=-1)

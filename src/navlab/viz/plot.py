@@ -341,32 +341,23 @@ def draw_result(
         )
     sx, sy = result.start
     gx, gy = result.goal
-    ax.plot(
-        [sx],
-        [sy],
-        linestyle="none",
-        marker="o",
-        markersize=9,
-        color=START_COLOR,
-        markeredgecolor="black",
-        markeredgewidth=0.8,
-        zorder=4,
-        clip_on=False,
-        label="start",
-    )
-    ax.plot(
-        [gx],
-        [gy],
-        linestyle="none",
-        marker="*",
-        markersize=14,
-        color=GOAL_COLOR,
-        markeredgecolor="black",
-        markeredgewidth=0.8,
-        zorder=4,
-        clip_on=False,
-        label="goal",
-    )
+    for (x, y), marker, size, color, label in (
+        ((sx, sy), "o", 9, START_COLOR, "start"),
+        ((gx, gy), "*", 14, GOAL_COLOR, "goal"),
+    ):
+        ax.plot(
+            [x],
+            [y],
+            linestyle="none",
+            marker=marker,
+            markersize=size,
+            color=color,
+            markeredgecolor="black",
+            markeredgewidth=0.8,
+            zorder=4,
+            clip_on=False,
+            label=label,
+        )
     # Markers near the border must not change the view.
     ax.set_xlim(-0.5, grid.width - 0.5)
     ax.set_ylim(grid.height - 0.5, -0.5)
