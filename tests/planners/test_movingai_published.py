@@ -70,7 +70,7 @@ def test_packaged_arena_matches_published_optima_without_shared():
 def test_pinned_expansion_counts_on_arena():
     """Regression pins: a change to the search order shows up here first.
 
-    Counts from this implementation (ties broken by heap order, neighbours in
+    Counts from this implementation (ties broken by 4-ary heap order, neighbours in
     E, W, S, N, SE, SW, NE, NW order); change them only with a reason in the commit.
     """
     grid = load_map(data_path("arena.map"))
@@ -81,4 +81,4 @@ def test_pinned_expansion_counts_on_arena():
     assert got == PINNED, got
 
 
-PINNED = {"bfs": 1387, "dijkstra": 1779, "astar": 76, "greedy": 36, "bidirectional": 69}
+PINNED = {"bfs": 1387, "dijkstra": 1779, "astar": 75, "greedy": 36, "bidirectional": 69}
