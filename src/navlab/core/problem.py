@@ -108,7 +108,12 @@ class Problem:
         g = _as_cell(self.goal, "goal")
         object.__setattr__(self, "start", s)
         object.__setattr__(self, "goal", g)
+        occ = self.grid.occupancy
+        h, w = occ.shape
         for cell, err in ((s, StartInvalid), (g, GoalInvalid)):
+            x, y = cell
+            if 0 <= x < w and 0 <= y < h and not occ[y, x]:
+                continue  # the common case, checked without method calls
             if not self.grid.in_bounds(cell):
                 raise err(
                     cell,

@@ -18,15 +18,27 @@ __all__ = ["MOVE_OPTIONS", "compare", "plan", "planner_options"]
 MOVE_OPTIONS = ("connectivity", "diagonal_cost", "corner_cutting")
 
 
+_OPTIONS_CACHE: dict[int, frozenset[str]] = {}
+_DEFAULT_MOVES = MoveModel()
+
+
 def planner_options() -> set[str]:
     """Every option name that some registered planner takes."""
-    return {name for spec in registry.specs() for name in spec.options}
+    specs = list(registry.specs())
+    known = _OPTIONS_CACHE.get(len(specs))
+    if known is None:  # computed once per set of registered planners
+        _OPTIONS_CACHE.clear()
+        known = _OPTIONS_CACHE[len(specs)] = frozenset(
+            name for spec in specs for name in spec.options)
+    return set(known)
 
 
 def _split_options(
     algorithm: str, options: dict[str, Any], *, strict: bool
 ) -> tuple[registry.PlannerSpec, MoveModel, dict[str, Any], tuple[str, ...]]:
     spec = registry.get(algorithm)
+    if not options:  # the common call: default moves, the planner's own defaults
+        return spec, _DEFAULT_MOVES, {}, ()
     moves = MoveModel(
         connectivity=options.pop("connectivity", 8),
         diagonal_cost=options.pop("diagonal_cost", SQRT2),

@@ -18,6 +18,8 @@ from navlab.planners.graph.space import GridGraph
 __all__ = ["SearchRun", "drive", "ensure_compiled", "trace", "trivial_result"]
 
 _COMPILED: set[str] = set()
+_UNBOUNDED = Budget()
+_UNBOUNDED_STOP = 1 << 62
 
 
 def ensure_compiled(kernel: str, planner: Callable[[Problem], object]) -> None:
@@ -41,6 +43,17 @@ def drive(
     grow: Callable[[], None],
 ) -> PlanStatus:
     """Run a resumable kernel in chunks until it answers or the budget stops it."""
+    b = clock.budget
+    if b.max_expansions is None and b.time_limit is None and b.cancel is None:
+        # unbounded: one call, re-entered only to grow a buffer
+        while True:
+            code = step(_UNBOUNDED_STOP)
+            if code == _core.FOUND:
+                return PlanStatus.FOUND
+            if code == _core.EXHAUSTED:
+                return PlanStatus.NO_PATH
+            if code == _core.GROW:
+                grow()
     while True:
         limit, why = clock.next_chunk(expanded())
         if why is not None:
@@ -71,7 +84,7 @@ class SearchRun:
         self.graph = graph
         self.record = record
         self.order = np.empty(order_len if record else 1, dtype=np.int32)
-        self.clock = (budget or Budget()).start()
+        self.clock = (budget or _UNBOUNDED).start()
         self.t0 = time.perf_counter()
 
     def result(

@@ -43,23 +43,6 @@ from numba import njit
 DR = np.array([0, 0, 1, -1, 1, 1, -1, -1], dtype=np.int64)
 DC = np.array([1, -1, 0, 0, 1, -1, 1, -1], dtype=np.int64)
 
-
-def _bit_table() -> tuple[np.ndarray, np.ndarray]:
-    """For each 8-bit move mask, its set bits in order.
-
-    Iterating over them avoids an unpredictable branch per direction in the inner loop.
-    """
-    dirs = np.zeros((256, 8), dtype=np.int8)
-    count = np.zeros(256, dtype=np.int8)
-    for m in range(256):
-        ks = [k for k in range(8) if (m >> k) & 1]
-        dirs[m, : len(ks)] = ks
-        count[m] = len(ks)
-    return dirs, count
-
-
-MASK_DIRS, MASK_COUNT = _bit_table()
-
 FOUND = 0
 EXHAUSTED = 1
 PAUSED = 2
@@ -462,8 +445,9 @@ def bucket_first(
         gcur = g[cur]
         r = cur // wp
         c = cur - r * wp
-        for j in range(MASK_COUNT[m]):
-            k = MASK_DIRS[m, j]
+        for k in range(8):
+            if not (m >> k) & 1:
+                continue
             nb = cur + off[k]
             s = seen[nb]
             if s == closed:

@@ -9,8 +9,6 @@ nothing proportional to the map.
 from __future__ import annotations
 
 import threading
-from collections.abc import Iterator
-from contextlib import contextmanager
 
 import numpy as np
 from numpy.typing import NDArray
@@ -192,23 +190,41 @@ class GridGraph:
         r, c = np.divmod(idx, self.wp)
         return np.stack([c - 1, r - 1], axis=-1)
 
-    @contextmanager
-    def workspaces(self, count: int = 1) -> Iterator[list[Workspace]]:
-        """Borrow ``count`` workspaces for one query (thread-safe; reused afterwards)."""
-        with self._lock:
-            got = [self._spare.pop() for _ in range(min(count, len(self._spare)))]
-        while len(got) < count:
-            got.append(Workspace(self.n))
-        try:
-            yield got
-        finally:
-            with self._lock:
-                self._spare.extend(got)
+    def workspaces(self, count: int = 1) -> _Borrow:
+        """Borrow ``count`` workspaces for one query (thread-safe; reused afterwards).
+
+        Use as ``with graph.workspaces(2) as (fw, rv): ...``.
+        """
+        return _Borrow(self, count)
 
     @property
     def nbytes(self) -> int:
         """Bytes of the graph structure plus its idle workspaces."""
         return self.mask.nbytes + self.cost.nbytes + sum(w.nbytes for w in self._spare)
+
+
+class _Borrow:
+    """The context manager of :meth:`GridGraph.workspaces` (a class: cheaper than a generator)."""
+
+    __slots__ = ("count", "got", "graph")
+
+    def __init__(self, graph: GridGraph, count: int):
+        self.graph = graph
+        self.count = count
+        self.got: list[Workspace] = []
+
+    def __enter__(self) -> list[Workspace]:
+        graph, count = self.graph, self.count
+        with graph._lock:
+            spare = graph._spare
+            self.got = [spare.pop() for _ in range(min(count, len(spare)))]
+        while len(self.got) < count:
+            self.got.append(Workspace(graph.n))
+        return self.got
+
+    def __exit__(self, *exc: object) -> None:
+        with self.graph._lock:
+            self.graph._spare.extend(self.got)
 
 
 def grid_graph(grid: GridMap, moves: MoveModel) -> GridGraph:
