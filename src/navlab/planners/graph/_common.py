@@ -90,8 +90,11 @@ class SearchRun:
     def result(
         self,
         status: PlanStatus,
-        path_idx: NDArray[np.int32] | None,
+        path_idx: NDArray[np.int32] | None = None,
         *,
+        parent: NDArray[np.int32] | None = None,
+        goal: int = -1,
+        segments: bool = False,
         expanded: int,
         generated: int,
         max_frontier: int,
@@ -101,15 +104,25 @@ class SearchRun:
         optimal: bool,
         notes: tuple[str, ...],
     ) -> PlanResult:
-        """Build the result; the search time stops here."""
+        """Build the result; the search time stops here.
+
+        The path is ``path_idx`` (padded indices, root first) or, given ``parent``,
+        the parent chain back from ``goal`` (jump points when ``segments``).
+        """
         time_ms = (time.perf_counter() - self.t0) * 1e3
         kwargs: dict[str, Any] = {}
+        g = self.graph
+        summary = None
         if status is PlanStatus.FOUND and path_idx is not None:
-            g = self.graph
-            path, cost, length = _core.path_summary(
+            summary = _core.path_summary(
                 np.asarray(path_idx, dtype=np.int64), g.wp, g.moves.diagonal_cost, g.cost,
                 g.has_cost,
             )
+        elif status is PlanStatus.FOUND and parent is not None:
+            summary = _core.trace_summary(
+                parent, goal, g.wp, g.moves.diagonal_cost, g.cost, g.has_cost, segments)
+        if summary is not None:
+            path, cost, length = summary
             path.setflags(write=False)
             kwargs.update(path=path, cost=float(cost), length=float(length))
         order = None

@@ -718,6 +718,59 @@ def trace_parents(parent, node, out):  # pragma: no cover - compiled
 
 
 @njit(**_C)
+def fill_segments(jumps, wp):  # pragma: no cover - compiled
+    """Expand a chain of straight or diagonal segments (JPS's jump points) into every cell."""
+    total = 1
+    for i in range(1, jumps.shape[0]):
+        dr = abs(jumps[i] // wp - jumps[i - 1] // wp)
+        dc = abs(jumps[i] % wp - jumps[i - 1] % wp)
+        total += dr if dr > dc else dc
+    out = np.empty(total, dtype=np.int64)
+    n = 0
+    out[n] = jumps[0]
+    n += 1
+    for i in range(1, jumps.shape[0]):
+        a = jumps[i - 1]
+        b = jumps[i]
+        ar = a // wp
+        ac = a - ar * wp
+        br = b // wp
+        bc = b - br * wp
+        dr = (br > ar) - (br < ar)
+        dc = (bc > ac) - (bc < ac)
+        step = dr * wp + dc
+        x = a
+        while x != b:
+            x += step
+            out[n] = x
+            n += 1
+    return out[:n]
+
+
+@njit(**_C)
+def trace_summary(parent, node, wp, diag, cost, has_cost, segments):  # pragma: no cover
+    """The path to ``node`` along ``parent`` links: cells, cost and length, in one call.
+
+    ``segments``: the links join jump points, and the cells between are filled in.
+    The parent chain is walked twice (to size the array, then to fill it root
+    first), so nothing proportional to the map is allocated.
+    """
+    n = 0
+    x = node
+    while x >= 0:
+        n += 1
+        x = parent[x]
+    chain = np.empty(n, dtype=np.int64)
+    x = node
+    for i in range(n - 1, -1, -1):
+        chain[i] = x
+        x = parent[x]
+    if segments:
+        chain = fill_segments(chain, wp)
+    return path_summary(chain, wp, diag, cost, has_cost)
+
+
+@njit(**_C)
 def path_summary(path, wp, diag, cost, has_cost):  # pragma: no cover - compiled
     """Cells ``(x, y)``, cost and geometric length of a path of padded indices, one pass.
 

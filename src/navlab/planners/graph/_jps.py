@@ -204,33 +204,3 @@ def jps(
     ctr[4] = peak
     ctr[5] = n_order
     return status
-
-
-@njit(**_C)
-def fill_segments(jumps, wp):  # pragma: no cover - compiled
-    """Expand a chain of jump points (straight or diagonal segments) into every cell."""
-    total = 1
-    for i in range(1, jumps.shape[0]):
-        dr = abs(jumps[i] // wp - jumps[i - 1] // wp)
-        dc = abs(jumps[i] % wp - jumps[i - 1] % wp)
-        total += dr if dr > dc else dc
-    out = np.empty(total, dtype=np.int32)
-    n = 0
-    out[n] = jumps[0]
-    n += 1
-    for i in range(1, jumps.shape[0]):
-        a = jumps[i - 1]
-        b = jumps[i]
-        ar = a // wp
-        ac = a - ar * wp
-        br = b // wp
-        bc = b - br * wp
-        dr = (br > ar) - (br < ar)
-        dc = (bc > ac) - (bc < ac)
-        step = dr * wp + dc
-        x = a
-        while x != b:
-            x += step
-            out[n] = x
-            n += 1
-    return out[:n]

@@ -31,13 +31,12 @@ from navlab.core.budget import Budget
 from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
 from navlab.core.problem import SQRT2, MoveModel, Problem
-from navlab.core.result import PlanResult, PlanStatus
+from navlab.core.result import PlanResult
 from navlab.planners.graph import _core
 from navlab.planners.graph._common import (
     SearchRun,
     drive,
     ensure_compiled,
-    trace,
     trivial_result,
 )
 from navlab.planners.graph.heuristics import (
@@ -161,11 +160,8 @@ def best_first_search(
             )
 
         status = drive(run.clock, lambda: int(ctr[1]), step, ws.grow_heap)
-        path = None
-        if status is PlanStatus.FOUND:
-            path = trace(ws.parent, t, ws.g[t], int(ctr[1]))
         return run.result(
-            status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
+            status, parent=ws.parent, goal=t, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
         )
 
@@ -208,11 +204,8 @@ def _bucket_search(
             status = drive(run.clock, lambda: int(ctr[1]), step, grow)
         finally:
             state["heads"][: int(ctr[13]) + 1] = -1  # leave the buckets empty for reuse
-        path = None
-        if status is PlanStatus.FOUND:
-            path = trace(ws.parent, t, ws.g[t], int(ctr[1]))
         return run.result(
-            status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
+            status, parent=ws.parent, goal=t, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
         )
 

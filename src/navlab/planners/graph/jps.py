@@ -15,13 +15,12 @@ from typing import Any
 from navlab.core.budget import Budget
 from navlab.core.errors import InvalidOption
 from navlab.core.problem import Problem
-from navlab.core.result import PlanResult, PlanStatus
+from navlab.core.result import PlanResult
 from navlab.planners.graph import _jps
 from navlab.planners.graph._common import (
     SearchRun,
     drive,
     ensure_compiled,
-    trace,
     trivial_result,
 )
 from navlab.planners.graph.heuristics import diag_coefficient
@@ -100,13 +99,10 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
             ))
 
         status = drive(run.clock, lambda: int(ctr[1]), step, ws.grow_heap)
-        path = None
-        if status is PlanStatus.FOUND:
-            jumps = trace(ws.parent, t, ws.g[t], int(ctr[1]))
-            path = _jps.fill_segments(jumps, graph.wp)  # every cell between jump points
+        # the parent links join jump points; the result fills in the cells between
         return run.result(
-            status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
-            max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
+            status, parent=ws.parent, goal=t, segments=True, expanded=int(ctr[1]),
+            generated=int(ctr[2]), max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
         )
 
 

@@ -13,13 +13,12 @@ from typing import Any
 
 from navlab.core.budget import Budget
 from navlab.core.problem import Problem
-from navlab.core.result import PlanResult, PlanStatus
+from navlab.core.result import PlanResult
 from navlab.planners.graph import _core
 from navlab.planners.graph._common import (
     SearchRun,
     drive,
     ensure_compiled,
-    trace,
     trivial_result,
 )
 from navlab.planners.graph.space import grid_graph
@@ -79,11 +78,8 @@ def _uninformed(
                 ws.grow_heap()
 
         status = drive(run.clock, lambda: int(ctr[1]), step, grow)
-        path = None
-        if status is PlanStatus.FOUND:
-            path = trace(ws.parent, t, ws.g[t], int(ctr[1]))
         return run.result(
-            status, path, expanded=int(ctr[1]), generated=int(ctr[2]),
+            status, parent=ws.parent, goal=t, expanded=int(ctr[1]), generated=int(ctr[2]),
             max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
         )
 
