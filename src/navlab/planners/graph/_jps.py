@@ -18,6 +18,16 @@ Rules, travelling in direction ``d`` into cell ``x``:
   along ``(0, dc)`` or ``(dr, 0)`` finds one; its successors are those two straight
   moves and ``d``.
 
+Jumps are looked up, not scanned (the JPS+ idea of Rabin, *Game AI Pro 2*, 2015):
+:func:`jump_table` stores, once per map, for every cell and direction, the distance
+to the next jump point in that direction (positive) or the number of free steps
+before a wall (zero or negative). A query then costs O(1) per successor, plus the
+goal tests: a straight jump stops at the goal when the goal lies on its line within
+reach; a diagonal jump towards a goal in its quadrant stops where it comes level
+with the goal's row or column (a *target* jump point), from which a straight jump
+reaches the goal. The jump points are those of scanning JPS, so the path cost is
+the same (A*'s optimum); expansion counts differ by the target points only.
+
 The layout (padded flat grid, move masks, generation stamps, resumable chunks) and
 the counters are those of :mod:`navlab.planners.graph._core`.
 """
@@ -56,45 +66,58 @@ def _dir_index(dr, dc):  # pragma: no cover - compiled
 
 
 @njit(**_C)
-def _jump_straight(x, k, mask, free, off, side, goal):  # pragma: no cover - compiled
-    """Jump from ``x`` along straight direction ``k``; the jump point, or -1."""
-    step = off[k]
-    while True:
-        if not (mask[x] >> k) & 1:
-            return -1
-        prev = x
-        x += step
-        if x == goal:
-            return x
-        if (free[x + side] and not free[prev + side]) or (
-            free[x - side] and not free[prev - side]
-        ):
-            return x
+def _straight_jump_point(prev, x, side, free):  # pragma: no cover - compiled
+    """Whether ``x``, entered from ``prev``, has a forced neighbour (``side``: the normal)."""
+    return (free[x + side] and not free[prev + side]) or (free[x - side] and not free[prev - side])
 
 
 @njit(**_C)
-def _jump_diagonal(x, k, kh, kv, mask, free, off, wp, goal):  # pragma: no cover - compiled
-    """Jump from ``x`` along diagonal ``k`` (components ``kh``, ``kv``); the jump point or -1."""
-    step = off[k]
-    while True:
-        if not (mask[x] >> k) & 1:
-            return -1
-        x += step
-        if x == goal:
-            return x
-        if _jump_straight(x, kh, mask, free, off, wp, goal) >= 0:
-            return x
-        if _jump_straight(x, kv, mask, free, off, 1, goal) >= 0:
-            return x
+def jump_table(mask, free, wp, table):  # pragma: no cover - compiled
+    """Fill ``table[k, x]``: jump distance from padded cell ``x`` in direction ``k``.
+
+    ``d > 0``: the next jump point is ``d`` steps away (a straight jump point for
+    straight ``k``; for diagonal ``k``, the first diagonal step from which a straight
+    jump along either component finds one). ``d <= 0``: no jump point; ``-d`` free
+    steps before the way is blocked. Each entry follows from its neighbour's one
+    step further on, so each direction is one pass in the order that visits that
+    neighbour first (descending index for offsets > 0).
+    """
+    n = mask.shape[0]
+    off = np.empty(8, dtype=np.int64)
+    for k in range(8):
+        off[k] = DR[k] * wp + DC[k]
+    for k in range(8):
+        step = off[k]
+        kh = 0 if DC[k] > 0 else 1
+        kv = 2 if DR[k] > 0 else 3
+        side = wp if DR[k] == 0 else 1
+        for t in range(n):
+            x = n - 1 - t if step > 0 else t
+            if not (mask[x] >> k) & 1:
+                table[k, x] = 0
+                continue
+            nx = x + step
+            if k < 4:
+                hit = _straight_jump_point(x, nx, side, free)
+            else:
+                hit = table[kh, nx] > 0 or table[kv, nx] > 0
+            if hit:
+                table[k, x] = 1
+            else:
+                d = table[k, nx]
+                table[k, x] = d + 1 if d > 0 else d - 1
 
 
 @njit(**_C)
 def jps(
-    mask, free, wp, diag, start, goal,
+    mask, free, table, wp, diag, start, goal,
     g, parent, seen, gen, hkeys, hvals, ctr,
     diag_k, stop_at, order, record,
 ):  # pragma: no cover - compiled
-    """A* over jump points with the octile heuristic; uniform costs only."""
+    """A* over jump points with the octile heuristic; uniform costs only.
+
+    ``table`` is the map's :func:`jump_table`.
+    """
     goal_r = goal // wp
     goal_c = goal - goal_r * wp
     closed = gen + np.uint32(1)
@@ -166,15 +189,29 @@ def jps(
         gcur = g[cur]
         for i in range(nd):
             k = dirs[i]
-            if k < 4:
-                side = wp if DR[k] == 0 else 1
-                jp = _jump_straight(cur, k, mask, free, off, side, goal)
-            else:
-                kh = _dir_index(0, DC[k])
-                kv = _dir_index(DR[k], 0)
-                jp = _jump_diagonal(cur, k, kh, kv, mask, free, off, wp, goal)
-            if jp < 0:
+            d = table[k, cur]
+            reach = d if d > 0 else -d  # steps this way before a jump point or a wall
+            if reach == 0:
                 continue
+            gr = (goal_r - r) * DR[k]  # goal offsets along the direction (> 0: ahead)
+            gc = (goal_c - c) * DC[k]
+            jp = -1
+            if k < 4:
+                # the goal on this line, within reach, ends the jump
+                if DR[k] == 0:
+                    if goal_r == r and 0 < gc <= reach:
+                        jp = goal
+                elif goal_c == c and 0 < gr <= reach:
+                    jp = goal
+            elif gr > 0 and gc > 0:
+                # a goal in this quadrant: stop level with its row or column (target point)
+                m = gr if gr < gc else gc
+                if m <= reach:
+                    jp = cur + m * off[k]
+            if jp < 0:
+                if d <= 0:
+                    continue
+                jp = cur + d * off[k]
             s = seen[jp]
             if s == closed:
                 continue

@@ -2,7 +2,9 @@
 
 Optimal, the same cost as A*, on 8-connected grids with uniform cell costs and no
 corner cutting (MovingAI's setting). The kernel is :func:`navlab.planners.graph._jps.jps`;
-its rules are in that module's docstring. ``expanded`` counts jump points, so it is
+its rules are in that module's docstring. Jumps are looked up in a table of jump
+distances built once per map (16 bytes per cell; :func:`build_jump_table`), so a
+query costs O(1) per successor. ``expanded`` counts jump points, so it is
 far smaller than A*'s count on open maps; ``path`` lists every cell, the segments
 between jump points filled in.
 """
@@ -11,6 +13,9 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
 
 from navlab.core.budget import Budget
 from navlab.core.errors import InvalidOption
@@ -24,7 +29,7 @@ from navlab.planners.graph._common import (
     trivial_result,
 )
 from navlab.planners.graph.heuristics import diag_coefficient
-from navlab.planners.graph.space import grid_graph
+from navlab.planners.graph.space import GridGraph, grid_graph
 from navlab.planners.registry import PlannerSpec, register
 
 __all__ = ["jps", "jps_requirement"]
@@ -84,6 +89,7 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
         return trivial_result("jps", problem, graph, record=record, **meta)
     s, t = graph.index(problem.start), graph.index(problem.goal)
     free = graph.free_padded()
+    table = graph.derived("jps_jump_table", build_jump_table)
     diag_k = diag_coefficient(problem.moves)
     run = SearchRun("jps", problem, graph, budget, record, graph.n)
     with graph.workspaces(1) as (ws,):
@@ -93,7 +99,7 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
 
         def step(stop_at: int) -> int:
             return int(_jps.jps(
-                graph.mask, free, graph.wp, problem.moves.diagonal_cost, s, t,
+                graph.mask, free, table, graph.wp, problem.moves.diagonal_cost, s, t,
                 ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ctr,
                 diag_k, stop_at, run.order, record,
             ))
@@ -104,6 +110,18 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
             status, parent=ws.parent, goal=t, segments=True, expanded=int(ctr[1]),
             generated=int(ctr[2]), max_frontier=int(ctr[4]), order_len=int(ctr[5]), **meta,
         )
+
+
+def build_jump_table(graph: GridGraph) -> NDArray[np.integer]:
+    """The jump distances of every cell in each of the 8 directions (see :mod:`._jps`).
+
+    int16 (16 bytes per cell) while every distance fits, int32 beyond; built in one
+    compiled pass per direction, once per map.
+    """
+    dtype = np.int16 if max(graph.hp, graph.wp) < 32000 else np.int32
+    table = np.empty((8, graph.n), dtype=dtype)
+    _jps.jump_table(graph.mask, graph.free_padded(), graph.wp, table)
+    return table
 
 
 def _optimal(problem: Problem, options: Mapping[str, Any]) -> bool:

@@ -9,6 +9,8 @@ nothing proportional to the map.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -170,7 +172,22 @@ class GridGraph:
         self.max_cost = float(free_cost.max()) if free_cost is not None and free_cost.size else 1.0
         self._spare: list[Workspace] = []
         self._free: NDArray[np.uint8] | None = None
+        self._derived: dict[str, NDArray[Any]] = {}
         self._lock = threading.Lock()
+
+    def derived(self, name: str, build: Callable[[GridGraph], NDArray[Any]]) -> NDArray[Any]:
+        """A per-map array that one planner needs (JPS's jump table), built on first use.
+
+        Like the move masks it is part of the map's search structure, shared by all
+        queries and never rebuilt: the map is immutable.
+        """
+        arr = self._derived.get(name)
+        if arr is None:
+            with self._lock:
+                arr = self._derived.get(name)
+                if arr is None:
+                    arr = self._derived[name] = build(self)
+        return arr
 
     def free_padded(self) -> NDArray[np.uint8]:
         """Free cells as a flat padded uint8 array (1 = free), built on first use."""
@@ -200,7 +217,8 @@ class GridGraph:
     @property
     def nbytes(self) -> int:
         """Bytes of the graph structure plus its idle workspaces."""
-        return self.mask.nbytes + self.cost.nbytes + sum(w.nbytes for w in self._spare)
+        return (self.mask.nbytes + self.cost.nbytes + sum(w.nbytes for w in self._spare)
+                + sum(a.nbytes for a in self._derived.values()))
 
 
 class _Borrow:
