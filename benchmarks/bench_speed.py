@@ -53,6 +53,7 @@ from maps import far_queries, maze_map, random_map, rooms_map  # noqa: E402
 import navlab  # noqa: E402
 from navlab import GridMap, MoveModel  # noqa: E402
 from navlab.path import check_path  # noqa: E402
+from navlab.planners.graph.jps import jump_table  # noqa: E402
 from navlab.planners.graph.space import grid_graph  # noqa: E402
 
 SQRT2 = math.sqrt(2.0)
@@ -137,7 +138,9 @@ class NavlabPeer(Peer):
         model = OCTILE if self.problem == "octile" else PYASTAR
         self.kw = dict(connectivity=8, diagonal_cost=model.diagonal_cost,
                        corner_cutting=model.corner_cutting, **self.options)
-        grid_graph(self.grid, model)  # the per-map structure, built once
+        graph = grid_graph(self.grid, model)  # the per-map structure, built once
+        if self.algorithm == "jps":
+            jump_table(graph)  # JPS's jump distances, also once per map
         self.build_s = time.perf_counter() - t
 
     def query(self, start, goal):
@@ -328,8 +331,14 @@ def navlab_memory(occ: np.ndarray, queries) -> dict:
         navlab.plan(grid, s, g)
     _, peak = tracemalloc.get_traced_memory()
     tracemalloc.stop()
+    navlab.plan(GridMap.from_occupancy(np.zeros((2, 3), bool)), (0, 0), (2, 1), "jps")  # compile
+    fresh = grid_graph(GridMap.from_occupancy(occ), OCTILE)
+    t = time.perf_counter()
+    table = jump_table(fresh)
+    table_ms = (time.perf_counter() - t) * 1e3
     return {"state_bytes_per_cell": per_cell, "heap_bytes": heap,
-            "query_alloc_peak_bytes": peak, "query_alloc_bytes_per_cell": peak / cells}
+            "query_alloc_peak_bytes": peak, "query_alloc_bytes_per_cell": peak / cells,
+            "jps_table_bytes_per_cell": table.nbytes / cells, "jps_table_build_ms": table_ms}
 
 
 def dijkstra_field(occ: np.ndarray, source) -> dict:
@@ -559,6 +568,10 @@ def main() -> int:
                     mem["state_bytes_per_cell"] <= 24))
     targets.append(("allocation per repeated query, bytes per cell (<< 1: no O(map) allocation)",
                     mem["query_alloc_bytes_per_cell"], mem["query_alloc_bytes_per_cell"] < 0.5))
+    targets.append(("JPS jump table (per map, not per query), bytes per cell (reported)",
+                    mem["jps_table_bytes_per_cell"], True))
+    targets.append(("JPS jump table build on 1024x1024, ms (reported)",
+                    mem["jps_table_build_ms"], True))
     with tempfile.TemporaryDirectory() as tmp:
         cold = cold_start(Path(tmp))
     results["cold_start"] = cold

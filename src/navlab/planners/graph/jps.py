@@ -32,7 +32,7 @@ from navlab.planners.graph.heuristics import diag_coefficient
 from navlab.planners.graph.space import GridGraph, grid_graph
 from navlab.planners.registry import PlannerSpec, register
 
-__all__ = ["jps", "jps_requirement"]
+__all__ = ["build_jump_table", "jps", "jps_requirement", "jump_table"]
 
 
 def jps_requirement(problem: Problem) -> str | None:
@@ -89,7 +89,7 @@ def jps(problem: Problem, *, budget: Budget | None = None, record: bool = False)
         return trivial_result("jps", problem, graph, record=record, **meta)
     s, t = graph.index(problem.start), graph.index(problem.goal)
     free = graph.free_padded()
-    table = graph.derived("jps_jump_table", build_jump_table)
+    table = jump_table(graph)
     diag_k = diag_coefficient(problem.moves)
     run = SearchRun("jps", problem, graph, budget, record, graph.n)
     with graph.workspaces(1) as (ws,):
@@ -122,6 +122,11 @@ def build_jump_table(graph: GridGraph) -> NDArray[np.integer]:
     table = np.empty((8, graph.n), dtype=dtype)
     _jps.jump_table(graph.mask, graph.free_padded(), graph.wp, table)
     return table
+
+
+def jump_table(graph: GridGraph) -> NDArray[np.integer]:
+    """The map's jump table, built on first use and kept with its search graph."""
+    return graph.derived("jps_jump_table", build_jump_table)
 
 
 def _optimal(problem: Problem, options: Mapping[str, Any]) -> bool:
