@@ -322,7 +322,8 @@ def navlab_memory(occ: np.ndarray, queries) -> dict:
     graph = grid_graph(grid, OCTILE)
     cells = occ.size
     with graph.workspaces(1) as (ws,):
-        per_cell = (graph.mask.nbytes + ws.g.nbytes + ws.parent.nbytes + ws.seen.nbytes) / cells
+        per_cell = (graph.mask.nbytes + ws.g.nbytes + ws.parent.nbytes + ws.seen.nbytes
+                    + ws.pos.nbytes) / cells
         heap = ws.keys.nbytes + ws.vals.nbytes + ws.sec.nbytes
     tracemalloc.start()
     navlab.plan(grid, *queries[1 % len(queries)])

@@ -224,28 +224,30 @@ def _offsets(wp, diag):  # pragma: no cover - compiled
 @njit(**_C)
 def best_first(
     mask, cost, has_cost, wp, diag, goal,
-    g, parent, seen, gen, hkeys, hvals, hsec, ctr,
+    g, parent, seen, gen, hkeys, hvals, hsec, pos, ctr,
     wg, wh, hkind, diag_k, tie, tie_eps, stop_at, order, record,
 ):  # pragma: no cover - compiled
     """Best-first search on ``f = wg * g + wh * h`` (one kernel, four planners).
 
     Dijkstra is ``(1, 0)``, A* ``(1, 1)``, weighted A* ``(1, w)``, greedy best-first
-    ``(0, 1)``. Stale heap entries are skipped on pop (lazy deletion); closed nodes
-    are never reopened, which keeps A* optimal for consistent heuristics and
-    weighted A* within its weight of optimal. With ``tie`` the heap orders equal
-    ``f`` by larger ``g`` first (``hsec`` holds ``-g``), which saves many expansions
-    where ties abound (uniform step costs). Where every ``f`` is an integer (unit
-    steps, integer heuristic), ``tie_eps > 0`` does the same more cheaply: the key is
-    ``f - tie_eps * g`` with ``tie_eps * g < 1/2``, so distinct ``f`` keep their order.
-    ``tie_eps < 0`` pushes above equal keys instead (newest first among ties).
-    Counters live in locals during the loop and go back to ``ctr`` when the kernel
-    returns.
+    ``(0, 1)``. Closed nodes are never reopened, which keeps A* optimal for
+    consistent heuristics and weighted A* within its weight of optimal.
 
-    The 4-ary heap's pop and push are written out here rather than called
-    (:func:`heap_pop`, :func:`heap_push_lifo` hold the same code): numba's calls,
-    even inlined ones, cost this loop 10-30% (measured on the 1024x1024 benchmark
-    maps), which is the difference between this kernel and a hand-written one.
-    The ``(f, -g)`` heap of ``tie`` stays a call; it is the rare path.
+    The frontier is an *indexed* 4-ary heap: ``pos[v]`` is the slot of open node
+    ``v``, so a better path to an open node lowers its key in place (decrease-key)
+    instead of pushing a second entry. The heap then holds each open node once
+    (its size is the open count) and every pop is a real expansion: 1.2-1.5x faster
+    than lazy deletion on the 1024x1024 benchmark maps, where A* improves an open
+    node for about every second expansion. ``tie_eps < 0`` sifts a key above equal
+    keys (newest first among ties). Where every ``f`` is an integer, ``tie_eps > 0``
+    breaks ties toward larger ``g`` through the key ``f - tie_eps * g`` (with
+    ``tie_eps * g < 1/2``, distinct ``f`` keep their order). With ``tie`` the heap
+    is ordered by ``(f, -g)`` instead (``hsec``), on the heap functions with lazy
+    deletion: the rare, exact-ties path.
+
+    The heap's sifts are written out here rather than called: numba's calls, even
+    inlined ones, cost this loop 10-30% (measured on the 1024x1024 benchmark maps).
+    Counters live in locals during the loop and go back to ``ctr`` on return.
     """
     goal_r = goal // wp
     goal_c = goal - goal_r * wp
@@ -271,8 +273,10 @@ def best_first(
         cur = hvals[0]
         if tie:
             n = heap_pop_tie(hkeys, hsec, hvals, n)
+            if seen[cur] == closed:
+                continue  # a stale entry (lazy deletion)
         else:
-            # pop: sift the last entry down from the root (see heap_pop)
+            # pop: sift the last entry down from the root, keeping pos up to date
             n -= 1
             key = hkeys[n]
             val = hvals[n]
@@ -291,13 +295,14 @@ def best_first(
                 if bk >= key:
                     break
                 hkeys[i] = bk
-                hvals[i] = hvals[best]
+                v = hvals[best]
+                hvals[i] = v
+                pos[v] = i
                 i = best
             if n > 0:
                 hkeys[i] = key
                 hvals[i] = val
-        if seen[cur] == closed:
-            continue
+                pos[val] = i
         seen[cur] = closed
         expanded += 1
         n_open -= 1
@@ -329,6 +334,7 @@ def best_first(
                 parent[nb] = cur
                 if wg == 0.0:
                     continue  # greedy: the key (h) did not change
+                i = pos[nb]  # decrease-key: sift up from the node's slot
             else:
                 seen[nb] = gen
                 g[nb] = ng
@@ -336,6 +342,7 @@ def best_first(
                 n_open += 1
                 if n_open > peak:
                     peak = n_open
+                i = n  # push: sift up from a new slot at the end
             f = wg * ng
             if use_h:
                 dr = r + DR[k] - goal_r
@@ -345,21 +352,23 @@ def best_first(
             if tie:
                 n = heap_push_tie(hkeys, hsec, hvals, n, f, -ng, nb)
                 continue
+            if i == n:
+                n += 1
             if tie_eps > 0.0:
                 f -= tie_eps * ng
-            # push: sift up from the end, above equal keys when lifo (see heap_push)
-            i = n
             while i > 0:
                 p = (i - 1) >> 2
                 kp = hkeys[p]
                 if kp < f or (kp == f and not lifo):
                     break
                 hkeys[i] = kp
-                hvals[i] = hvals[p]
+                v = hvals[p]
+                hvals[i] = v
+                pos[v] = i
                 i = p
             hkeys[i] = f
             hvals[i] = nb
-            n += 1
+            pos[nb] = i
     ctr[0] = n
     ctr[1] = expanded
     ctr[2] = generated

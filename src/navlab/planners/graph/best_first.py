@@ -145,7 +145,7 @@ def best_first_search(
         wr, wc = divmod(t, graph.wp)
         sr, sc = divmod(s, graph.wp)
         h0 = float(_core.heuristic(hkind, abs(sr - wr), abs(sc - wc), diag_k))
-        ws.keys[0], ws.vals[0], ws.sec[0] = wh * h0, s, 0.0
+        ws.keys[0], ws.vals[0], ws.sec[0], ws.pos[s] = wh * h0, s, 0.0, 0
         ctr[0] = 1  # heap size
 
         def step(stop_at: int) -> int:
@@ -153,7 +153,7 @@ def best_first_search(
                 _core.best_first(
                     graph.mask, graph.cost, graph.has_cost, graph.wp,
                     problem.moves.diagonal_cost, t,
-                    ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ctr,
+                    ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ws.pos, ctr,
                     float(wg), float(wh), hkind, diag_k, lex, tie_eps, stop_at,
                     run.order, record,
                 )
@@ -413,11 +413,11 @@ def distance_field(
             finally:
                 heads[: int(ctr[13]) + 1] = -1
         else:
-            ws.keys[0], ws.vals[0], ws.sec[0] = 0.0, s, 0.0
+            ws.keys[0], ws.vals[0], ws.sec[0], ws.pos[s] = 0.0, s, 0.0, 0
             ctr[0] = 1  # heap size
             while _core.best_first(
                 graph.mask, graph.cost, graph.has_cost, graph.wp, moves.diagonal_cost, -1,
-                ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ctr,
+                ws.g, ws.parent, ws.seen, gen, ws.keys, ws.vals, ws.sec, ws.pos, ctr,
                 1.0, 0.0, 0, 0.0, False, -1.0, 1 << 62, order, False,
             ) == _core.GROW:
                 ws.grow_heap()

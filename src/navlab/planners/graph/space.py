@@ -57,6 +57,8 @@ class Workspace:
         self.g = np.empty(n, dtype=np.float64)
         self.parent = np.empty(n, dtype=np.int32)
         self.seen = np.zeros(n, dtype=np.uint32)
+        #: heap slot of each open node (the best-first kernel's decrease-key)
+        self.pos = np.empty(n, dtype=np.int32)
         self.keys = np.empty(1024, dtype=np.float64)
         self.vals = np.empty(1024, dtype=np.int32)
         self.sec = np.empty(1024, dtype=np.float64)
@@ -133,7 +135,7 @@ class Workspace:
         q = sum(a.nbytes for a in (self._queue, self._heads, self._pool_node, self._pool_next)
                 if a is not None)
         return (
-            self.g.nbytes + self.parent.nbytes + self.seen.nbytes
+            self.g.nbytes + self.parent.nbytes + self.seen.nbytes + self.pos.nbytes
             + self.keys.nbytes + self.vals.nbytes + self.sec.nbytes + q
         )
 
