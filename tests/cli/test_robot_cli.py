@@ -171,3 +171,10 @@ def test_plain_plan_is_unchanged_without_robot_options(capsys):
     code, out, _ = run(capsys, "plan", MOVINGAI, "--start", "19,26", "--goal", "19,29", "--json")
     d = json.loads(out)
     assert code == 0 and "objective" not in d and "path_xy" not in d
+
+
+def test_cli_objective_names_are_the_cspace_objectives():
+    from navlab.cli.robot import OBJECTIVE_NAMES
+    from navlab.cspace import OBJECTIVES
+
+    assert OBJECTIVE_NAMES == OBJECTIVES

@@ -41,17 +41,21 @@ ROBOT_DEFAULTS: dict[str, Any] = {
 }
 
 
+#: the objectives of :data:`navlab.cspace.objectives.OBJECTIVES`, named here so that the
+#: command line does not import scipy.ndimage (via navlab.cspace) before it needs it;
+#: a test checks that the two agree, and plan_robot rejects any other name
+OBJECTIVE_NAMES = ("shortest", "balanced", "safest")
+
+
 def robot_options(f: Any) -> Any:
     """Add the robot options to a click command."""
-    from navlab.cspace import OBJECTIVES
-
     for opt in reversed([
         click.option("--world", is_flag=True,
                      help="--start/--goal are X,Y in metres (world frame of a map with a "
                      "resolution); results in metres too."),
         click.option("--radius", type=float, default=None, metavar="R",
                      help="Robot radius in metres: obstacles are inflated by it."),
-        click.option("--objective", type=click.Choice(list(OBJECTIVES)), default=None,
+        click.option("--objective", type=click.Choice(OBJECTIVE_NAMES), default=None,
                      help="shortest: inflate, then length; balanced: length + 2 x safety "
                      "cost; safest: keep the widest clearance, then length + 20 x safety "
                      "cost (default shortest)."),
