@@ -24,7 +24,10 @@ warm-up; semantics are normalised before anything is compared:
 Every returned path is checked (legal moves, free cells) and costed with
 ``navlab.path.check_path``; every optimal planner must return the same cost as navlab
 A*, and a mismatch is printed, never hidden. Medians of per-query wall time are
-reported, with each peer's ratio to navlab A* measured in the same run.
+reported, with each peer's ratio to navlab A* measured in the same run. Only the
+library's own call is timed (turning its answer into cells for the check is not), and
+a query that takes under 5 ms is run up to 15 times and its median kept: the same
+rule for every library.
 """
 
 from __future__ import annotations
@@ -57,6 +60,10 @@ from navlab.planners.graph.jps import jump_table  # noqa: E402
 from navlab.planners.graph.space import grid_graph  # noqa: E402
 
 SQRT2 = math.sqrt(2.0)
+#: queries faster than this (seconds, summed over runs) are run again, up to
+#: SHORT_REPEATS times, and their median time is kept
+SHORT_S = 0.005
+SHORT_REPEATS = 15
 OCTILE = MoveModel()
 PYASTAR = MoveModel(diagonal_cost=1.0, corner_cutting=True)
 
@@ -117,8 +124,16 @@ class Peer:
     def setup(self, occ: np.ndarray) -> None:
         """Build whatever the library needs for this map (timed apart)."""
 
-    def query(self, start, goal):  # -> list of (x, y) or None
+    def solve(self, start, goal):
+        """The library's own call (timed): its native answer."""
         raise NotImplementedError
+
+    def cells(self, answer):  # -> list of (x, y) or None
+        """The answer as cells (x, y), for checking (not timed)."""
+        return answer
+
+    def query(self, start, goal):
+        return self.cells(self.solve(start, goal))
 
     expanded = None  # set by navlab peers
 
@@ -143,8 +158,10 @@ class NavlabPeer(Peer):
             jump_table(graph)  # JPS's jump distances, also once per map
         self.build_s = time.perf_counter() - t
 
-    def query(self, start, goal):
-        r = navlab.plan(self.grid, start, goal, algorithm=self.algorithm, **self.kw)
+    def solve(self, start, goal):
+        return navlab.plan(self.grid, start, goal, algorithm=self.algorithm, **self.kw)
+
+    def cells(self, r):
         self.expanded = r.expanded
         return r.path.tolist() if r.found else None
 
@@ -172,11 +189,14 @@ class TcodPeer(Peer):
         self.tcod = tcod.path
         self.build_s = time.perf_counter() - t
 
-    def query(self, start, goal):
+    def solve(self, start, goal):
         pf = self.tcod.Pathfinder(self.graph)
         pf.add_root((start[1], start[0]))
-        p = pf.path_to((goal[1], goal[0]))
-        if len(p) == 0 or tuple(p[-1]) != (goal[1], goal[0]):
+        self.goal = goal
+        return pf.path_to((goal[1], goal[0]))
+
+    def cells(self, p):
+        if len(p) == 0 or tuple(p[-1]) != (self.goal[1], self.goal[0]):
             return None
         return [(int(c), int(r)) for r, c in p]
 
@@ -198,7 +218,7 @@ class NetworkxPeer(Peer):
         self.nx = nx
         self.build_s = time.perf_counter() - t
 
-    def query(self, start, goal):
+    def solve(self, start, goal):
         w = self.w
 
         def octile(u, v):
@@ -206,11 +226,13 @@ class NetworkxPeer(Peer):
             return max(dx, dy) + (SQRT2 - 1) * min(dx, dy)
 
         try:
-            p = self.nx.astar_path(self.G, start[1] * w + start[0], goal[1] * w + goal[0],
-                                   heuristic=octile, weight="weight")
+            return self.nx.astar_path(self.G, start[1] * w + start[0], goal[1] * w + goal[0],
+                                      heuristic=octile, weight="weight")
         except self.nx.NetworkXNoPath:
             return None
-        return [(n % w, n // w) for n in p]
+
+    def cells(self, p):
+        return None if p is None else [(n % self.w, n // self.w) for n in p]
 
 
 class PathfindingPeer(Peer):
@@ -228,9 +250,12 @@ class PathfindingPeer(Peer):
         self.finder = AStarFinder(diagonal_movement=DiagonalMovement.only_when_no_obstacle)
         self.build_s = time.perf_counter() - t
 
-    def query(self, start, goal):
-        self.g.cleanup()
+    def solve(self, start, goal):
+        self.g.cleanup()  # the library needs it between searches: part of a query
         path, _ = self.finder.find_path(self.g.node(*start), self.g.node(*goal), self.g)
+        return path
+
+    def cells(self, path):
         if not path:
             return None
         return [(n.x, n.y) if hasattr(n, "x") else tuple(n) for n in path]
@@ -247,9 +272,11 @@ class Pyastar2dPeer(Peer):
         self.weights = np.where(occ, np.inf, 1.0).astype(np.float32)
         self.lib = pyastar2d
 
-    def query(self, start, goal):
-        p = self.lib.astar_path(self.weights, (start[1], start[0]), (goal[1], goal[0]),
-                                allow_diagonal=True)
+    def solve(self, start, goal):
+        return self.lib.astar_path(self.weights, (start[1], start[0]), (goal[1], goal[0]),
+                                   allow_diagonal=True)
+
+    def cells(self, p):
         return None if p is None else [(int(c), int(r)) for r, c in p]
 
 
@@ -278,13 +305,24 @@ def run_peer(peer: Peer, occ: np.ndarray, queries, grid: GridMap):
     times, costs, expanded, problems = [], [], [], []
     t_start = time.perf_counter()
     for s, g in queries:
+        path = None
+        dt: list[float] = []
         t = time.perf_counter()
         try:
-            path = peer.query(s, g)
+            answer = peer.solve(s, g)
+            dt.append(time.perf_counter() - t)
+            # a short query is repeated (same rule for every library) and its median
+            # taken, so that timer noise and one cold cache do not decide the ratio
+            while sum(dt) < SHORT_S and len(dt) < SHORT_REPEATS:
+                t = time.perf_counter()
+                answer = peer.solve(s, g)
+                dt.append(time.perf_counter() - t)
+            path = peer.cells(answer)
         except Exception as e:
-            path = None
+            if not dt:
+                dt.append(time.perf_counter() - t)
             problems.append(f"error {s}->{g}: {type(e).__name__}: {str(e).strip()[:80]}")
-        times.append(time.perf_counter() - t)
+        times.append(float(np.median(dt)))
         if path is None:
             costs.append(math.inf)
             problems.append(f"no path {s}->{g}")

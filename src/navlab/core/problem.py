@@ -67,6 +67,9 @@ class MoveModel:
 
 
 def _as_cell(value: Sequence[int], role: str) -> tuple[int, int]:
+    if type(value) is tuple and len(value) == 2 and type(value[0]) is int \
+            and type(value[1]) is int:
+        return value  # already a cell (the common case)
     xi: int | None = None
     yi: int | None = None
     try:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import enum
 import math
-from dataclasses import dataclass, field
+from dataclasses import MISSING, dataclass, field
+from dataclasses import fields as dataclass_fields
 from typing import Any
 
 import numpy as np
@@ -96,6 +97,20 @@ class PlanResult:
     optimal: bool = False
     notes: tuple[str, ...] = ()
 
+    @classmethod
+    def _build(cls, **fields: Any) -> PlanResult:
+        """The dataclass constructor's result, without its per-field frozen setattr.
+
+        For the planners' hot path (a frozen dataclass's ``__init__`` costs about
+        2.5 us for 16 fields, a tenth of a small query). Fields left out take their
+        defaults; ``options`` must be given (its default is a fresh dict).
+        """
+        obj = object.__new__(cls)
+        d = obj.__dict__
+        d.update(_DEFAULTS)
+        d.update(fields)
+        return obj
+
     @property
     def found(self) -> bool:
         """Whether a path was found."""
@@ -149,3 +164,9 @@ class PlanResult:
             f"PlanResult({self.algorithm}, {body}, expanded={self.expanded}, "
             f"time_ms={self.time_ms:.3g})"
         )
+
+
+_DEFAULTS: dict[str, Any] = {
+    f.name: f.default for f in dataclass_fields(PlanResult) if f.default is not MISSING
+}
+_DEFAULTS["path"] = _EMPTY_PATH

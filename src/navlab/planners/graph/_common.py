@@ -19,6 +19,7 @@ __all__ = ["SearchRun", "drive", "ensure_compiled", "trace", "trivial_result"]
 
 _COMPILED: set[str] = set()
 _UNBOUNDED = Budget()
+_NO_ORDER = np.empty(1, dtype=np.int32)  # the kernels write to it only when recording
 _UNBOUNDED_STOP = 1 << 62
 
 
@@ -83,7 +84,7 @@ class SearchRun:
         self.problem = problem
         self.graph = graph
         self.record = record
-        self.order = np.empty(order_len if record else 1, dtype=np.int32)
+        self.order = np.empty(order_len, dtype=np.int32) if record else _NO_ORDER
         self.clock = (budget or _UNBOUNDED).start()
         self.t0 = time.perf_counter()
 
@@ -129,7 +130,7 @@ class SearchRun:
         if self.record:
             order = self.graph.cells(self.order[:order_len])
             order.setflags(write=False)
-        return PlanResult(
+        return PlanResult._build(
             algorithm=self.algorithm,
             status=status,
             start=self.problem.start,

@@ -234,17 +234,19 @@ class _Borrow:
         self.got: list[Workspace] = []
 
     def __enter__(self) -> list[Workspace]:
-        graph, count = self.graph, self.count
-        with graph._lock:
-            spare = graph._spare
-            self.got = [spare.pop() for _ in range(min(count, len(spare)))]
-        while len(self.got) < count:
-            self.got.append(Workspace(graph.n))
-        return self.got
+        # list.pop and list.extend are atomic, so no lock: a thread that finds no
+        # spare workspace makes its own
+        spare = self.graph._spare
+        got = self.got = []
+        for _ in range(self.count):
+            try:
+                got.append(spare.pop())
+            except IndexError:
+                got.append(Workspace(self.graph.n))
+        return got
 
     def __exit__(self, *exc: object) -> None:
-        with self.graph._lock:
-            self.graph._spare.extend(self.got)
+        self.graph._spare.extend(self.got)
 
 
 def grid_graph(grid: GridMap, moves: MoveModel) -> GridGraph:
