@@ -24,7 +24,9 @@ warm-up; semantics are normalised before anything is compared:
 Every returned path is checked (legal moves, free cells) and costed with
 ``navlab.path.check_path``; every optimal planner must return the same cost as navlab
 A*, and a mismatch is printed, never hidden. Medians of per-query wall time are
-reported, with each peer's ratio to navlab A* measured in the same run. Only the
+reported, with each peer's ratio to navlab A* measured in the same run; the timed
+queries go round the libraries one query at a time, so that a noisy moment on a
+shared machine falls on all of them alike. Only the
 library's own call is timed (turning its answer into cells for the check is not), and
 a query that takes under 5 ms is run up to 15 times and its median kept: the same
 rule for every library.
@@ -293,64 +295,97 @@ def available_peers():
 
 
 # --------------------------------------------------------------------------- running
-def run_peer(peer: Peer, occ: np.ndarray, queries, grid: GridMap):
-    """Time one library on one map; check and cost every path."""
-    base = _rss_reset()
-    peer.setup(occ)
-    model = OCTILE if peer.problem == "octile" else PYASTAR
+def _time_query(peer: Peer, s, g):
+    """Median seconds of the library's own call on one query, its path, and any error.
+
+    A short query is repeated (the same rule for every library) and its median
+    taken, so that timer noise and one cold cache do not decide a ratio.
+    """
+    dt: list[float] = []
+    t = time.perf_counter()
     try:
-        peer.query(*queries[0])  # warm-up (JIT, caches)
-    except Exception as e:  # a library that fails on this map is reported, not fatal
-        print(f"  {peer.name}: fails on this map ({type(e).__name__}: {str(e).strip()[:80]})")
-    times, costs, expanded, problems = [], [], [], []
-    t_start = time.perf_counter()
-    for s, g in queries:
-        path = None
-        dt: list[float] = []
-        t = time.perf_counter()
-        try:
+        answer = peer.solve(s, g)
+        dt.append(time.perf_counter() - t)
+        while sum(dt) < SHORT_S and len(dt) < SHORT_REPEATS:
+            t = time.perf_counter()
             answer = peer.solve(s, g)
             dt.append(time.perf_counter() - t)
-            # a short query is repeated (same rule for every library) and its median
-            # taken, so that timer noise and one cold cache do not decide the ratio
-            while sum(dt) < SHORT_S and len(dt) < SHORT_REPEATS:
-                t = time.perf_counter()
-                answer = peer.solve(s, g)
-                dt.append(time.perf_counter() - t)
-            path = peer.cells(answer)
-        except Exception as e:
-            if not dt:
-                dt.append(time.perf_counter() - t)
-            problems.append(f"error {s}->{g}: {type(e).__name__}: {str(e).strip()[:80]}")
-        times.append(float(np.median(dt)))
-        if path is None:
-            costs.append(math.inf)
-            problems.append(f"no path {s}->{g}")
-        else:
-            chk = check_path(grid, path, model)
-            if not chk.valid or tuple(path[0]) != tuple(s) or tuple(path[-1]) != tuple(g):
-                problems.append(f"invalid path {s}->{g}: {chk.problems[:1]}")
-            costs.append(chk.cost)
-        if peer.expanded is not None:
-            expanded.append(peer.expanded)
-        if time.perf_counter() - t_start > peer.time_cap_s and len(times) >= 3:
-            break
-    peak = _rss_peak() - base if base >= 0 else -1
-    return {
-        "library": peer.name,
-        "problem": peer.problem,
-        "queries": len(times),
-        "median_ms": float(np.median(times) * 1e3),
-        "times_ms": [t * 1e3 for t in times],
-        "costs": costs,
-        "expanded_median": float(np.median(expanded)) if expanded else None,
-        "exp_per_s": (float(np.sum(expanded) / np.sum(times[: len(expanded)]))
-                      if expanded else None),
-        "build_s": peer.build_s,
-        "peak_rss_mb": peak / 2**20 if peak >= 0 else None,
-        "problems": problems,
-        "note": peer.note,
-    }
+        return float(np.median(dt)), peer.cells(answer), None
+    except Exception as e:
+        if not dt:
+            dt.append(time.perf_counter() - t)
+        return float(np.median(dt)), None, f"error {s}->{g}: {type(e).__name__}: " \
+            f"{str(e).strip()[:80]}"
+
+
+def run_map(peers: list[Peer], occ: np.ndarray, queries, grid: GridMap, log=None) -> list:
+    """Time several libraries on one map; check and cost every path.
+
+    Each library is set up (and warmed up) in turn, which is when its build time and
+    peak memory are measured. The timed queries then go round the libraries, query by
+    query, so that a noisy moment on a shared machine falls on all of them alike
+    instead of on whichever library happened to be running.
+    """
+    recs = []
+    for peer in peers:
+        base = _rss_reset()
+        peer.setup(occ)
+        try:
+            peer.query(*queries[0])  # warm-up (JIT, caches)
+        except Exception as e:  # a library that fails on this map is reported, not fatal
+            print(f"  {peer.name}: fails on this map ({type(e).__name__}: "
+                  f"{str(e).strip()[:80]})")
+        peak = _rss_peak() - base if base >= 0 else -1
+        recs.append({"times": [], "costs": [], "expanded": [], "problems": [],
+                     "spent": 0.0, "peak": peak})
+    model = {"octile": OCTILE, "pyastar2d": PYASTAR}
+    for s, g in queries:
+        for peer, rec in zip(peers, recs, strict=True):
+            if rec["spent"] > peer.time_cap_s and len(rec["times"]) >= 3:
+                continue  # a slow library: capped in time, fewer queries (reported)
+            t0 = time.perf_counter()
+            sec, path, err = _time_query(peer, s, g)
+            rec["spent"] += time.perf_counter() - t0
+            rec["times"].append(sec)
+            if err:
+                rec["problems"].append(err)
+            if path is None:
+                rec["costs"].append(math.inf)
+                rec["problems"].append(f"no path {s}->{g}")
+            else:
+                chk = check_path(grid, path, model[peer.problem])
+                if not chk.valid or tuple(path[0]) != tuple(s) or tuple(path[-1]) != tuple(g):
+                    rec["problems"].append(f"invalid path {s}->{g}: {chk.problems[:1]}")
+                rec["costs"].append(chk.cost)
+            if peer.expanded is not None:
+                rec["expanded"].append(peer.expanded)
+    out = []
+    for peer, rec in zip(peers, recs, strict=True):
+        times, expanded, peak = rec["times"], rec["expanded"], rec["peak"]
+        r = {
+            "library": peer.name,
+            "problem": peer.problem,
+            "queries": len(times),
+            "median_ms": float(np.median(times) * 1e3),
+            "times_ms": [t * 1e3 for t in times],
+            "costs": rec["costs"],
+            "expanded_median": float(np.median(expanded)) if expanded else None,
+            "exp_per_s": (float(np.sum(expanded) / np.sum(times[: len(expanded)]))
+                          if expanded else None),
+            "build_s": peer.build_s,
+            "peak_rss_mb": peak / 2**20 if peak >= 0 else None,
+            "problems": rec["problems"],
+            "note": peer.note,
+        }
+        out.append(r)
+        if log is not None:
+            log(r)
+    return out
+
+
+def run_peer(peer: Peer, occ: np.ndarray, queries, grid: GridMap):
+    """One library on one map (see :func:`run_map`)."""
+    return run_map([peer], occ, queries, grid)[0]
 
 
 def navlab_memory(occ: np.ndarray, queries) -> dict:
@@ -508,16 +543,15 @@ def main() -> int:
         libs += [NavlabPeer("astar", "pyastar2d", heuristic="chebyshev"),
                  NavlabPeer("astar", "pyastar2d", heuristic="chebyshev", tie_break="none")]
         libs += [p for p in peers if p.problem == "pyastar2d"]
-        res = []
-        for peer in libs:
-            if isinstance(peer, (NetworkxPeer, PathfindingPeer)) and occ.size > 600_000 \
-                    and args.quick:
-                continue
-            r = run_peer(peer, occ, qs, grid)
-            res.append(r)
+        if args.quick and occ.size > 600_000:
+            libs = [p for p in libs if not isinstance(p, (NetworkxPeer, PathfindingPeer))]
+
+        def log(r):
             print(f"  {r['library']:<42} {r['problem']:<9} {r['median_ms']:10.3f} ms "
                   f"({r['queries']} q)" + (f"  PROBLEMS: {r['problems'][:2]}"
                                            if r["problems"] else ""), flush=True)
+
+        res = run_map(libs, occ, qs, grid, log)
         # correctness: every optimal library returns navlab A*'s cost, per problem
         for problem in ("octile", "pyastar2d"):
             ref = next(r for r in res if r["problem"] == problem and r["library"].startswith(
