@@ -33,12 +33,38 @@ def planner_options() -> set[str]:
     return set(known)
 
 
+_SPLIT_CACHE: dict[Any, tuple[registry.PlannerSpec, MoveModel, dict[str, Any],
+                              tuple[str, ...]]] = {}
+
+
 def _split_options(
     algorithm: str, options: dict[str, Any], *, strict: bool
 ) -> tuple[registry.PlannerSpec, MoveModel, dict[str, Any], tuple[str, ...]]:
     spec = registry.get(algorithm)
     if not options:  # the common call: default moves, the planner's own defaults
         return spec, _DEFAULT_MOVES, {}, ()
+    # repeated queries repeat their options: parse each set once (when hashable)
+    try:
+        # the value's type is part of the key: 1, 1.0 and True hash alike, but only
+        # some of them are valid values
+        key: Any = (algorithm, strict,
+                    frozenset((k, type(v), v) for k, v in options.items()))
+        hit = _SPLIT_CACHE.get(key)
+    except TypeError:
+        key, hit = None, None
+    if hit is not None and hit[0] is spec:
+        return hit[0], hit[1], dict(hit[2]), hit[3]
+    out = _split_uncached(spec, algorithm, options, strict=strict)
+    if key is not None:
+        if len(_SPLIT_CACHE) > 512:
+            _SPLIT_CACHE.clear()
+        _SPLIT_CACHE[key] = (out[0], out[1], dict(out[2]), out[3])
+    return out
+
+
+def _split_uncached(
+    spec: registry.PlannerSpec, algorithm: str, options: dict[str, Any], *, strict: bool
+) -> tuple[registry.PlannerSpec, MoveModel, dict[str, Any], tuple[str, ...]]:
     moves = MoveModel(
         connectivity=options.pop("connectivity", 8),
         diagonal_cost=options.pop("diagonal_cost", SQRT2),
