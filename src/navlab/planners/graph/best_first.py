@@ -22,6 +22,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -45,7 +46,7 @@ from navlab.planners.graph.heuristics import (
     is_admissible,
     resolve_heuristic,
 )
-from navlab.planners.graph.space import grid_graph
+from navlab.planners.graph.space import GridGraph, grid_graph
 from navlab.planners.registry import PlannerSpec, register
 
 __all__ = ["astar", "best_first_search", "dijkstra", "distance_field", "greedy"]
@@ -71,6 +72,39 @@ def admissibility_note(heuristic: str, problem: Problem) -> tuple[bool, tuple[st
         f"heuristic {heuristic!r} is not admissible with {problem.moves.describe()}: "
         "it can overestimate, so the path may not be optimal",
     )
+
+
+@dataclass(frozen=True)
+class _Settings:
+    """How one best-first configuration runs on one map (kept with the map's graph)."""
+
+    hkind: int
+    diag_k: float
+    admissible: bool | None
+    buckets: bool
+    margin: int
+    lex: bool
+    tie_eps: float
+
+    @staticmethod
+    def resolve(problem: Problem, graph: GridGraph, heuristic: str, wg: float, wh: float,
+                tie_break: str) -> _Settings:
+        lex, tie_eps = False, 0.0
+        buckets = tie_break == "lifo" and _buckets_exact(problem, graph, heuristic, wg, wh)
+        if tie_break == "lifo":
+            tie_eps = -1.0  # the kernel's flag for LIFO pushes
+        elif tie_break == "depth":
+            if _integer_keys(problem, heuristic, wg, wh):
+                # every f is an integer and g < n * max step: keys f - eps g keep the
+                # order of distinct f and break ties toward larger g, on a one-key heap
+                tie_eps = 0.25 / (graph.n * max(1.0, problem.moves.diagonal_cost) + 1.0)
+            else:
+                lex = True
+        return _Settings(
+            hkind=heuristic_code(heuristic), diag_k=diag_coefficient(problem.moves),
+            admissible=is_admissible(heuristic, problem.moves) if wh != 0 else None,
+            buckets=buckets, margin=_bucket_margin(graph, wg, wh), lex=lex, tie_eps=tie_eps,
+        )
 
 
 def best_first_search(
@@ -113,33 +147,24 @@ def best_first_search(
     PlanResult
     """
     heuristic = resolve_heuristic(heuristic, problem.moves)
-    hkind = heuristic_code(heuristic)
     ensure_compiled("best_first", lambda p: best_first_search(p, wg=1.0, wh=1.0))
     graph = grid_graph(problem.grid, problem.moves)
-    admissible = is_admissible(heuristic, problem.moves) if wh != 0 else None
+    # what depends on the map and the options only is resolved once per map
+    st = graph.derived(("best_first", heuristic, float(wg), float(wh), tie_break),
+                       lambda gr: _Settings.resolve(problem, gr, heuristic, wg, wh, tie_break))
     meta: dict[str, Any] = {
         "options": dict(options or {}),
-        "heuristic_admissible": admissible,
+        "heuristic_admissible": st.admissible,
         "optimal": optimal,
         "notes": notes,
     }
     if problem.start == problem.goal:
         return trivial_result(algorithm, problem, graph, record=record, **meta)
     s, t = graph.index(problem.start), graph.index(problem.goal)
-    diag_k = diag_coefficient(problem.moves)
+    hkind, diag_k, lex, tie_eps = st.hkind, st.diag_k, st.lex, st.tie_eps
     run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
-    if tie_break == "lifo" and _buckets_exact(problem, graph, heuristic, wg, wh):
-        return _bucket_search(problem, graph, run, hkind, diag_k, s, t, wg, wh, record, meta)
-    lex, tie_eps = False, 0.0
-    if tie_break == "lifo":
-        tie_eps = -1.0  # the kernel's flag for LIFO pushes
-    elif tie_break == "depth":
-        if _integer_keys(problem, heuristic, wg, wh):
-            # every f is an integer and g < n * max step: keys f - eps g keep the order
-            # of distinct f and break ties toward larger g, on a one-key heap
-            tie_eps = 0.25 / (graph.n * max(1.0, problem.moves.diagonal_cost) + 1.0)
-        else:
-            lex = True
+    if st.buckets:
+        return _bucket_search(problem, graph, run, st, s, t, wg, wh, record, meta)
     with graph.workspaces(1) as (ws,):
         gen, ctr = ws.begin(s)
         wr, wc = divmod(t, graph.wp)
@@ -167,7 +192,7 @@ def best_first_search(
 
 
 def _bucket_search(
-    problem: Problem, graph: Any, run: SearchRun, hkind: int, diag_k: float, s: int, t: int,
+    problem: Problem, graph: Any, run: SearchRun, st: _Settings, s: int, t: int,
     wg: float, wh: float, record: bool, meta: dict[str, Any],
 ) -> PlanResult:
     """The same search on a bucket queue (integer keys; LIFO among equal ``f``)."""
@@ -175,6 +200,7 @@ def _bucket_search(
         Problem(p.grid, p.start, p.goal, MoveModel(connectivity=4)), wg=1.0, wh=1.0,
         heuristic="manhattan", tie_break="lifo"))
     run.t0 = time.perf_counter()
+    hkind, diag_k = st.hkind, st.diag_k
     with graph.workspaces(1) as (ws,):
         gen, ctr = ws.begin(s)
         sr, sc = divmod(s, graph.wp)
@@ -186,7 +212,7 @@ def _bucket_search(
         ctr[10], ctr[11], ctr[12], ctr[13], ctr[14], ctr[15] = -1, key0, 1, key0, 1, 0
         state = {"heads": heads, "node": pool_node, "next": pool_next}
 
-        margin = _bucket_margin(graph, wg, wh)
+        margin = st.margin
 
         def step(stop_at: int) -> int:
             return int(_core.bucket_first(

@@ -9,8 +9,8 @@ nothing proportional to the map.
 from __future__ import annotations
 
 import threading
-from collections.abc import Callable
-from typing import Any
+from collections.abc import Callable, Hashable
+from typing import Any, TypeVar, cast
 
 import numpy as np
 from numpy.typing import NDArray
@@ -20,6 +20,8 @@ from navlab.core.problem import MoveModel
 from navlab.planners.graph import _core
 
 __all__ = ["GridGraph", "Workspace", "grid_graph", "move_masks"]
+
+T = TypeVar("T")
 
 
 def move_masks(free: NDArray[np.bool_], moves: MoveModel) -> NDArray[np.uint8]:
@@ -174,22 +176,23 @@ class GridGraph:
         self.max_cost = float(free_cost.max()) if free_cost is not None and free_cost.size else 1.0
         self._spare: list[Workspace] = []
         self._free: NDArray[np.uint8] | None = None
-        self._derived: dict[str, NDArray[Any]] = {}
+        self._derived: dict[Hashable, Any] = {}
         self._lock = threading.Lock()
 
-    def derived(self, name: str, build: Callable[[GridGraph], NDArray[Any]]) -> NDArray[Any]:
-        """A per-map array that one planner needs (JPS's jump table), built on first use.
+    def derived(self, key: Hashable, build: Callable[[GridGraph], T]) -> T:
+        """Something per map that a planner needs, built on first use and kept.
 
-        Like the move masks it is part of the map's search structure, shared by all
-        queries and never rebuilt: the map is immutable.
+        JPS's jump table, a planner's resolved settings. Like the move masks it is
+        part of the map's search structure, shared by all queries and never rebuilt:
+        the map is immutable.
         """
-        arr = self._derived.get(name)
-        if arr is None:
+        value = self._derived.get(key)
+        if value is None:
             with self._lock:
-                arr = self._derived.get(name)
-                if arr is None:
-                    arr = self._derived[name] = build(self)
-        return arr
+                value = self._derived.get(key)
+                if value is None:
+                    value = self._derived[key] = build(self)
+        return cast(T, value)
 
     def free_padded(self) -> NDArray[np.uint8]:
         """Free cells as a flat padded uint8 array (1 = free), built on first use."""
@@ -220,7 +223,7 @@ class GridGraph:
     def nbytes(self) -> int:
         """Bytes of the graph structure plus its idle workspaces."""
         return (self.mask.nbytes + self.cost.nbytes + sum(w.nbytes for w in self._spare)
-                + sum(a.nbytes for a in self._derived.values()))
+                + sum(a.nbytes for a in self._derived.values() if isinstance(a, np.ndarray)))
 
 
 class _Borrow:
