@@ -78,11 +78,12 @@ def _h_at(i, wp, goal_r, goal_c, kind, diag_k):  # pragma: no cover - compiled
     return heuristic(kind, dr, dc, diag_k)
 
 
-# The priority queue is a 4-ary min-heap: half the depth of a binary heap, and the
+# The priority queues are 4-ary min-heaps: half the depth of a binary heap, and the
 # four children of a node are adjacent in memory, so a pop touches fewer cache lines
-# (1.3-1.4x faster A* than a binary heap on 1024x1024 maps; benchmarks/bench_speed.py).
-# Children of ``i`` are ``4i + 1 .. 4i + 4``; the parent of ``i`` is ``(i - 1) >> 2``.
-# The functions are inlined into the kernels (numba IR level), which also helps.
+# (A* 1.3-1.8x faster than on a binary heap, timed kernel against kernel on the
+# benchmark's 1024x1024 maps). Children of ``i`` are ``4i + 1 .. 4i + 4``; the parent
+# of ``i`` is ``(i - 1) >> 2``. These functions serve JPS, bidirectional search and the
+# (f, -g) tie heap; the best-first kernel writes its own indexed copy out in full.
 _I = dict(_C, inline="always")
 
 

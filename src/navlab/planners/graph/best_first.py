@@ -277,7 +277,7 @@ def dijkstra(
     It runs on a bucket queue of unit-width buckets (Dial's algorithm): every move
     costs at least 1, so that is exact on every navlab graph (see
     :func:`navlab.planners.graph._core.bucket_first`), up to cell costs of
-    :data:`BUCKET_MAX_CELL_COST`, past which the binary heap serves.
+    :data:`BUCKET_MAX_CELL_COST`, past which the heap serves.
 
     Examples
     --------
