@@ -699,8 +699,8 @@ def plot(results, path: Path) -> Path:
     ax.set_yscale("log")
     ax.set_xticks(np.arange(len(maps)) + 0.4 - width / 2, maps, rotation=20, fontsize=8)
     ax.set_ylabel("median ms per query (log)")
-    ax.set_title("per-query time, same maps and queries")
-    ax.legend(fontsize=6, ncol=2)
+    ax.set_title("per-query time, same maps and queries", pad=70)
+    ax.legend(fontsize=6, ncol=3, loc="lower center", bbox_to_anchor=(0.5, 1.07))
     if "scaling" in results:
         sc = results["scaling"]
         ax2 = fig.add_subplot(1, 2, 2)
@@ -708,6 +708,10 @@ def plot(results, path: Path) -> Path:
                    label=f"navlab A* (k={sc['navlab_exponent']:.2f})")
         ax2.loglog(sc["sides"], sc["peer_ms"], "s-",
                    label=f"{sc['peer']} (k={sc['peer_exponent']:.2f})")
+        from matplotlib.ticker import NullFormatter
+
+        ax2.set_xticks(sc["sides"], [str(v) for v in sc["sides"]])
+        ax2.xaxis.set_minor_formatter(NullFormatter())
         ax2.set_xlabel("map side (cells)")
         ax2.set_ylabel("median ms per query")
         ax2.set_title("scaling on random 20% maps, octile")
