@@ -175,7 +175,6 @@ class GridGraph:
         #: the largest cell cost on a free cell (1 without a cost layer)
         self.max_cost = float(free_cost.max()) if free_cost is not None and free_cost.size else 1.0
         self._spare: list[Workspace] = []
-        self._free: NDArray[np.uint8] | None = None
         self._derived: dict[Hashable, Any] = {}
         self._lock = threading.Lock()
 
@@ -196,11 +195,7 @@ class GridGraph:
 
     def free_padded(self) -> NDArray[np.uint8]:
         """Free cells as a flat padded uint8 array (1 = free), built on first use."""
-        if self._free is None:
-            f = np.zeros((self.hp, self.wp), dtype=np.uint8)
-            f[1:-1, 1:-1] = ~self.grid.occupancy
-            self._free = f.ravel()
-        return self._free
+        return self.derived("free_padded", _free_padded)
 
     def index(self, cell: tuple[int, int]) -> int:
         """Padded flat index of cell ``(x, y)``."""
@@ -224,6 +219,12 @@ class GridGraph:
         """Bytes of the graph structure plus its idle workspaces."""
         return (self.mask.nbytes + self.cost.nbytes + sum(w.nbytes for w in self._spare)
                 + sum(a.nbytes for a in self._derived.values() if isinstance(a, np.ndarray)))
+
+
+def _free_padded(graph: GridGraph) -> NDArray[np.uint8]:
+    f = np.zeros((graph.hp, graph.wp), dtype=np.uint8)
+    f[1:-1, 1:-1] = ~graph.grid.occupancy
+    return f.ravel()
 
 
 class _Borrow:
