@@ -21,10 +21,10 @@ ops = st.lists(
 )
 
 
-@given(ops, st.sampled_from(["fifo", "lifo"]))
-def test_heap_pops_in_the_order_of_heapq(seq, mode):
+@given(ops)
+def test_heap_pops_in_the_order_of_heapq(seq):
     """Interleaved pushes (numbers) and pops (None) against Python's heapq."""
-    push = _core.heap_push if mode == "fifo" else _core.heap_push_lifo
+    push = _core.heap_push
     keys = np.empty(len(seq) + 1)
     vals = np.empty(len(seq) + 1, dtype=np.int32)
     ref: list[float] = []

@@ -104,22 +104,6 @@ def heap_push(keys, vals, n, key, val):  # pragma: no cover - compiled
 
 
 @njit(**_I)
-def heap_push_lifo(keys, vals, n, key, val):  # pragma: no cover - compiled
-    """Push above every ancestor of an equal key (newest first among ties)."""
-    i = n
-    while i > 0:
-        p = (i - 1) >> 2
-        if keys[p] < key:
-            break
-        keys[i] = keys[p]
-        vals[i] = vals[p]
-        i = p
-    keys[i] = key
-    vals[i] = val
-    return n + 1
-
-
-@njit(**_I)
 def heap_pop(keys, vals, n):  # pragma: no cover - compiled
     """Remove the root of a heap of ``n > 0`` entries; returns the new size."""
     n -= 1
