@@ -112,3 +112,18 @@ def test_world_contacts_against_sampling():
             px, py, _ = arc_point(x, y, h, v, om, c.t)
             assert w.clearance(px, py, t0 + c.t, 2.0) - r == pytest.approx(0.0, abs=1e-6)
     assert checked > 20
+
+
+def test_set_cells_changes_the_truth_and_its_contacts():
+    known = GridMap.from_occupancy(np.zeros((10, 10), bool), resolution=0.1)
+    w = World(known)
+    x, y = w.frame.to_world((2.0, 5.0))  # centre of cell (2, 5)
+    assert w.first_contact(x, y, 0.0, 0.5, 0.0, 1.0, 0.04, 0.0) is None
+    assert w.set_cells([(6, 5), (6, 5)], True) == 1
+    assert bool(w.true.occupancy[5, 6]) and not bool(known.occupancy[5, 6])
+    c = w.first_contact(x, y, 0.0, 0.5, 0.0, 1.0, 0.04, 0.0)
+    assert c is not None and c.t == pytest.approx((0.4 - 0.05 - 0.04) / 0.5)
+    assert w.set_cells([(6, 5)], False) == 1 and w.set_cells([(6, 5)], False) == 0
+    assert w.first_contact(x, y, 0.0, 0.5, 0.0, 1.0, 0.04, 0.0) is None
+    with pytest.raises(InvalidOption, match="10,0"):
+        w.set_cells([(10, 0)], True)

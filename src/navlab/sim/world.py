@@ -340,6 +340,27 @@ class World:
         """Metres per cell."""
         return self.frame.res
 
+    def set_cells(self, cells: ArrayLike, blocked: bool | ArrayLike) -> int:
+        """Change the truth while the robot drives (an obstacle put down, a door opened).
+
+        ``cells`` are ``(x, y)``; the known map is not told (the robot must sense it).
+        Returns how many cells changed. Cells off the map raise ``InvalidOption``.
+        """
+        c = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+        b = np.broadcast_to(np.asarray(blocked, dtype=bool), (len(c),))
+        h, w = self._blocked.shape
+        off = (c[:, 0] < 0) | (c[:, 1] < 0) | (c[:, 0] >= w) | (c[:, 1] >= h)
+        if off.any():
+            x, y = c[np.flatnonzero(off)[0]]
+            raise InvalidOption(f"cell {x},{y} is outside the {w}x{h} map")
+        occ = self._blocked.copy()
+        occ[c[:, 1], c[:, 0]] = b  # a cell listed twice takes its last value
+        changed = int((occ != self._blocked).sum())
+        if changed:
+            self.true = self.true.replace(occupancy=occ)
+            self._blocked = np.ascontiguousarray(self.true.occupancy)
+        return changed
+
     def moving_state(self, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """Centres ``(k, 2)`` (m) and radii ``(k,)`` of the moving obstacles at ``t``."""
         if not self.moving:
