@@ -11,7 +11,9 @@ controller meet only at the path. A controller is a small object:
 
 The navigator owns the loop, the world owns the truth, and neither knows which
 controller it drives. A controller may set ``Command.flag`` to tell the navigator
-something (``"blocked"``: re-plan; ``"stuck"``; ``"unreachable"``).
+something (``"blocked"``: re-plan; ``"stuck"``; ``"unreachable"``), and
+:meth:`Controller.emit` events for the run's record (a Bug's hit and leave points, a
+potential field's local minimum): the navigator logs them with the time of the step.
 
 :class:`PathCursor` is the one way a controller (or the navigator) follows a path:
 the closest point, the progress along it and a lookahead point.
@@ -129,6 +131,10 @@ class Controller:
     #: whether it needs a global path (it then follows the straight line to the goal
     #: when run without a planner)
     follows_path: ClassVar[bool] = False
+    #: whether it has its own termination rule (the Bugs): run without a planner, the
+    #: navigator then counts it stuck only when it stops moving, not when it makes no
+    #: progress towards the goal
+    judges_progress: ClassVar[bool] = False
 
     def __init__(self, robot: RobotSpec, params: Mapping[str, Any] | None = None) -> None:
         self.robot = robot
@@ -137,10 +143,30 @@ class Controller:
         #: what the last step computed, for pictures (set when ``record`` is on)
         self.record = False
         self.last_debug: dict[str, Any] | None = None
+        self._events: list[dict[str, Any]] = []
 
     def reset(self, goal: tuple[float, float], state: State) -> None:
         """Start a run towards ``goal`` (metres) from ``state``."""
         self.goal = (float(goal[0]), float(goal[1]))
+        self._events = []
+
+    def emit(self, kind: str, note: str = "", **extra: Any) -> None:
+        """Record an event of this step for the run (``kind``, a note, JSON-able extras)."""
+        self._events.append({"kind": kind, "note": note, **extra})
+
+    def pop_events(self) -> list[dict[str, Any]]:
+        """The events emitted since the last call (the navigator calls it after each step).
+
+        Examples
+        --------
+        >>> from navlab.local.dwa.planner import DWA
+        >>> c = DWA(RobotSpec())
+        >>> c.emit("hit", "an obstacle", where=[1.0, 2.0])
+        >>> c.pop_events(), c.pop_events()
+        ([{'kind': 'hit', 'note': 'an obstacle', 'where': [1.0, 2.0]}], [])
+        """
+        out, self._events = self._events, []
+        return out
 
     def step(self, obs: Observation) -> Command:  # pragma: no cover - abstract
         """The command for the next control period."""

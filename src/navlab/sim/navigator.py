@@ -20,7 +20,9 @@ It stops when the goal is within ``goal_tolerance`` (``goal reached``), at a col
 (``collision``, unless ``sim.on_collision: continue``), at ``sim.time_limit``
 (``time limit``), when no path exists for two seconds on end (``no path``), when the
 robot makes no progress (``stuck``: three times with a planner, which re-plans in
-between) or when the controller says the goal cannot be reached
+between; without a planner, a controller that judges its own progress, as the Bugs
+do when they go round an obstacle away from the goal, is stuck only when it stops
+moving) or when the controller says the goal cannot be reached
 (``goal unreachable``).
 """
 
@@ -337,6 +339,7 @@ def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every:
     ctrl.step(Observation(0.0, state, warm, False, KnownMap(scen.known), scen.goal,
                           None, 0, dt))
     ctrl.reset(scen.goal, state)
+    ctrl.pop_events()
     gp = (GlobalPlanner(scen.planner.name, dict(scen.planner.options), scen.planner.objective,
                         robot.radius + scen.planner.margin, scen.planner.replanner)
           if scen.planner.name is not None else None)
@@ -373,6 +376,8 @@ def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every:
         return world.clearance(state.x, state.y, t, reach)
 
     def progress_metric() -> float:
+        if cursor is None and ctrl.judges_progress:
+            return -length  # the controller has its own termination: it must keep moving
         if cursor is not None:
             cursor.update((state.x, state.y))
             return cursor.remaining + math.hypot(*(cursor.point_at(cursor.s)
@@ -456,6 +461,9 @@ def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every:
             compute.append((time.perf_counter() - t0) * 1e3)
             if record:
                 debug.append(ctrl.last_debug)
+            for ev in ctrl.pop_events():
+                ev = dict(ev)
+                log(str(ev.pop("kind")), str(ev.pop("note", "")), **ev)
             if cmd.flag == "unreachable":
                 log("unreachable", cmd.note)
                 reason = "goal unreachable"
