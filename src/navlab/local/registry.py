@@ -18,7 +18,8 @@ from navlab.sim.robot import RobotSpec
 __all__ = ["get", "make", "names", "register"]
 
 _REGISTRY: dict[str, type[Controller]] = {}
-_BUILTIN = ("navlab.local.dwa.planner", "navlab.local.pure_pursuit", "navlab.local.bug")
+_BUILTIN = ("navlab.local.dwa.planner", "navlab.local.pure_pursuit", "navlab.local.bug",
+            "navlab.local.vfh")
 _LOADED: list[bool] = []
 
 
