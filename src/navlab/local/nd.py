@@ -1,0 +1,310 @@
+r"""Nearness-Diagram navigation (Minguez and Montano 2004) as a controller (``--controller nd``).
+
+ND divides the situations a robot can be in into five, by a decision table over the
+scan, and has one action law for each. Each control period (world angles; sector
+``i`` of ``sectors`` is centred at ``i * 2 pi / sectors``; ``R`` the robot's radius):
+
+1. **Nearness diagram**: ``d_i``, the distance to the nearest return in sector
+   ``i`` (``inf`` where none; it counts as ``max_range + 4 R``).
+2. **Gaps**: a discontinuity between neighbouring sectors whose distances differ by
+   more than ``2 R`` (the robot fits through); it *rises* towards the deeper side.
+3. **Regions**: the runs of sectors between two gaps. A region with a gap rising
+   into it is a valley; the selected region is the one whose rising gap ``s_rd``
+   is closest to the goal's direction (``s_od`` is its other end). When the robot
+   can slide straight to the goal (its disc meets no return on the way), the goal's
+   direction is itself the gap. (The paper checks the selected region for a free
+   path to the gap, its *free walking area*; here that check is the gap's width.)
+4. **The situation table**:
+
+   ====================================================  ========
+   criterion                                             situation
+   ====================================================  ========
+   low safety (a return within ``d_s`` of the robot's
+   edge), on one side of the gap's direction only        LS1
+   low safety, on both sides                             LS2
+   high safety, the goal in the region (reachable
+   straight)                                             HSGR
+   high safety, the region wider than ``s_max`` sectors  HSWR
+   high safety, a narrow region                          HSNR
+   ====================================================  ========
+
+5. **Action laws** (the direction of motion ``theta_sol``; ``sigma`` is +1 when the
+   region lies counter-clockwise of ``s_rd``):
+
+   * HSGR: the goal's direction.
+   * HSWR: ``theta_rd + sigma s_max / 2`` sectors (into the region, past the edge).
+   * HSNR: the middle of the region, between ``s_rd`` and ``s_od``.
+   * LS1: towards the gap past its edge by ``alpha = atan((R + d_s) / d_rd)``
+     (``d_rd`` the distance of the gap's near side), turned away from the closest
+     obstacle by ``gamma = (pi - |theta_obs - theta_gap|) (1 - c_obs / d_s)``
+     (``c_obs`` its distance from the robot's edge): the closer and the more in front
+     of the gap's direction, the harder (an obstacle straight behind, not at all).
+   * LS2: the bisector of the closest obstacles on either side of the gap's
+     direction, turned towards the side with more room by
+     ``(pi/4) (c_left - c_right) / d_s``.
+
+Speed: the robot's ``speed`` in high safety, times ``c_obs / d_s`` in low safety; the
+shared heading controller and safety guard (:mod:`navlab.local.reactive`) turn the
+direction into a command. With no region the robot turns on the spot towards the
+goal and flags ``blocked``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any, ClassVar
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navlab.local.base import Controller, Observation
+from navlab.local.reactive import LocalGoal, free_distance, scan_xy, steer
+from navlab.local.registry import register
+from navlab.sim.robot import Command, State, wrap_angle
+
+__all__ = ["SITUATIONS", "NearnessDiagram", "analyse", "nearness", "regions", "situation"]
+
+#: The situations of the table, in its order.
+SITUATIONS = ("LS1", "LS2", "HSGR", "HSWR", "HSNR")
+
+
+def nearness(px: NDArray[np.float64], py: NDArray[np.float64], x: float, y: float,
+             n: int) -> NDArray[np.float64]:
+    """Distance (m) to the nearest point in each of ``n`` world sectors (``inf`` if none).
+
+    Examples
+    --------
+    >>> nearness(np.array([1.0, 2.0]), np.array([0.0, 0.0]), 0.0, 0.0, 4).tolist()
+    [1.0, inf, inf, inf]
+    """
+    out = np.full(n, np.inf)
+    if len(px) == 0:
+        return out
+    dx, dy = px - x, py - y
+    d = np.hypot(dx, dy)
+    s = np.rint(np.arctan2(dy, dx) / (2.0 * math.pi) * n).astype(np.int64) % n
+    np.minimum.at(out, s, d)
+    return out
+
+
+def regions(depth: NDArray[np.float64], robot_radius: float) -> list[dict[str, Any]]:
+    """The regions between gaps (see the module notes) of a nearness diagram.
+
+    ``depth`` has ``inf`` replaced already. Each region: ``start`` and ``end``
+    sectors (counter-clockwise, inclusive, possibly wrapping), ``width`` in sectors,
+    and whether the gap at each end rises into it (``rise_start``, ``rise_end``).
+
+    Examples
+    --------
+    An obstacle at 1 m over a quarter of the view, the rest open (10 m):
+
+    >>> d = np.full(8, 10.0); d[2:4] = 1.0
+    >>> [(r["start"], r["end"], r["rise_start"], r["rise_end"]) for r in regions(d, 0.2)]
+    [(2, 3, False, False), (4, 1, True, True)]
+    """
+    n = len(depth)
+    jump = np.roll(depth, -1) - depth          # between i and i + 1
+    idx = np.nonzero(np.abs(jump) > 2.0 * robot_radius)[0]
+    if len(idx) == 0:
+        return [{"start": 0, "end": n - 1, "width": n, "rise_start": False, "rise_end": False}]
+    out = []
+    for k in range(len(idx)):
+        a = (int(idx[k]) + 1) % n
+        b = int(idx[(k + 1) % len(idx)])
+        out.append({"start": a, "end": b, "width": (b - a) % n + 1,
+                    "rise_start": bool(jump[idx[k]] > 0),
+                    "rise_end": bool(jump[b] < 0)})
+    return sorted(out, key=lambda r: r["start"])
+
+
+def situation(low_safety: bool, both_sides: bool, goal_in_region: bool, wide: bool) -> str:
+    """The situation table (see the module notes).
+
+    Examples
+    --------
+    >>> situation(True, False, True, True), situation(False, False, False, True)
+    ('LS1', 'HSWR')
+    """
+    if low_safety:
+        return "LS2" if both_sides else "LS1"
+    if goal_in_region:
+        return "HSGR"
+    return "HSWR" if wide else "HSNR"
+
+
+def _in_region(i: int, r: dict[str, Any], n: int) -> bool:
+    return (i - r["start"]) % n < r["width"]
+
+
+def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
+            goal_reachable: bool, d_s: float, s_max: int, max_range: float) -> dict[str, Any]:
+    """Gaps, the selected region, the situation and ``theta_sol`` from a nearness diagram.
+
+    ``d`` per sector (``inf`` where nothing was seen), the goal's direction (world,
+    rad), whether the robot can slide straight to it. Returns ``situation`` (or
+    ``None``: no region), ``theta`` (rad), ``s_rd``, ``s_od``, ``sigma``,
+    ``region``, ``regions``, ``closest`` (sector of the nearest return) and
+    ``clearance`` (its distance from the robot's edge), ``low_safety``.
+    """
+    n = len(d)
+    step = 2.0 * math.pi / n
+    R = robot_radius
+    depth = np.where(np.isfinite(d), d, max_range + 4.0 * R)
+    regs = regions(depth, R)
+    gi = int(round((goal_angle % (2.0 * math.pi)) / step)) % n
+    clear = depth - R
+    k_obs = int(np.argmin(clear))
+    c_obs = float(clear[k_obs])
+    low = c_obs < d_s
+    out: dict[str, Any] = {"regions": regs, "closest": k_obs, "clearance": c_obs,
+                           "low_safety": bool(low), "situation": None, "theta": None,
+                           "s_rd": None, "s_od": None, "sigma": 0, "region": None}
+    region = None
+    if goal_reachable:
+        s_rd, sigma = gi, 0
+        region = next((r for r in regs if _in_region(gi, r, n)), None)
+        theta_rd = goal_angle
+    else:
+        best = None
+        for r in regs:
+            for edge, rises, sg in ((r["start"], r["rise_start"], 1),
+                                    (r["end"], r["rise_end"], -1)):
+                if not rises:
+                    continue
+                dist = min((edge - gi) % n, (gi - edge) % n)
+                if best is None or dist < best[0]:
+                    best = (dist, edge, sg, r)
+        if best is None:
+            return out
+        _, s_rd, sigma, region = best
+        theta_rd = s_rd * step
+    out.update(s_rd=s_rd, sigma=sigma, region=region)
+    if region is not None:
+        out["s_od"] = region["end"] if sigma >= 0 else region["start"]
+    # which sides of the gap's direction the obstacles in the security zone are on
+    rel = np.array([wrap_angle(i * step - theta_rd) for i in range(n)])
+    inside = clear < d_s
+    left = bool(np.any(inside & (rel > 1e-9)))
+    right = bool(np.any(inside & (rel < -1e-9)))
+    wide = region is not None and region["width"] > s_max
+    sit = situation(bool(low), left and right, goal_reachable, wide)
+    out["situation"] = sit
+    if sit == "HSGR":
+        theta = goal_angle
+    elif sit == "HSWR":
+        theta = theta_rd + sigma * (s_max / 2) * step
+    elif sit == "HSNR":
+        assert region is not None
+        theta = theta_rd + sigma * (region["width"] - 1) / 2 * step
+    else:
+        if sigma != 0:
+            d_rd = float(depth[(s_rd - sigma) % n])   # the gap's near side
+            alpha = math.atan2(R + d_s, max(d_rd, 1e-6))
+            theta_gap = theta_rd + sigma * alpha
+        else:
+            theta_gap = goal_angle
+        if sit == "LS1":
+            phi = wrap_angle(k_obs * step - theta_gap)
+            gamma = (math.pi - abs(phi)) * (1.0 - max(c_obs, 0.0) / d_s)
+            theta = theta_gap - math.copysign(gamma, phi)
+        else:
+            rel_g = np.array([wrap_angle(i * step - theta_gap) for i in range(n)])
+            lmask = inside & (rel_g > 0)
+            rmask = inside & (rel_g < 0)
+            if not lmask.any() or not rmask.any():   # both sides of theta_rd, one of theta_gap
+                lmask, rmask = inside & (rel > 1e-9), inside & (rel < -1e-9)
+            li = np.nonzero(lmask)[0]
+            ri = np.nonzero(rmask)[0]
+            kl = int(li[np.argmin(clear[li])])
+            kr = int(ri[np.argmin(clear[ri])])
+            th_l, th_r = kl * step, kr * step
+            med = th_r + ((th_l - th_r) % (2.0 * math.pi)) / 2.0
+            c = (math.pi / 4) * (float(clear[kl]) - float(clear[kr])) / d_s
+            theta = med + max(-math.pi / 4, min(math.pi / 4, c))
+    out["theta"] = wrap_angle(theta)
+    return out
+
+
+@register
+class NearnessDiagram(Controller):
+    """Nearness-Diagram navigation (see the module notes).
+
+    Parameters (``controller.params``)
+    ----------------------------------
+    sectors : int
+        Sectors of the diagram (180: 2 degrees each).
+    d_s : float
+        Security distance from the robot's edge, m.
+    s_max : int
+        Sectors of a wide region (45: a quarter turn).
+    speed : float
+        Top speed, m/s (0: the robot's).
+    safety_margin : float
+        Metres beyond the radius that the safety guard keeps.
+    lookahead : float
+        Metres along the global path to the target, when there is one.
+    """
+
+    name: ClassVar[str] = "nd"
+    summary: ClassVar[str] = ("Nearness-Diagram navigation (Minguez & Montano 2004): gaps, "
+                              "regions, five situations")
+    defaults: ClassVar[dict[str, Any]] = {
+        "sectors": 180,
+        "d_s": 0.3,
+        "s_max": 45,
+        "speed": 0.0,
+        "safety_margin": 0.03,
+        "lookahead": 1.0,
+    }
+
+    def reset(self, goal: tuple[float, float], state: State) -> None:
+        """Start a run."""
+        super().reset(goal, state)
+        self._local = LocalGoal(self.params["lookahead"],
+                                self.robot.radius + self.params["safety_margin"])
+        self.counts = dict.fromkeys(SITUATIONS, 0)
+        self.blocked = 0
+
+    def evaluate(self, obs: Observation) -> dict[str, Any]:
+        """The diagram and :func:`analyse`'s answer for this observation."""
+        p = self.params
+        st = obs.state
+        ox, oy = scan_xy(obs)
+        d = nearness(ox, oy, st.x, st.y, p["sectors"])
+        tgt = self._local.target(obs, self.goal)
+        dist = math.hypot(tgt[0] - st.x, tgt[1] - st.y)
+        ga = math.atan2(tgt[1] - st.y, tgt[0] - st.x)
+        reach = free_distance(ox, oy, st.x, st.y, ga, self.robot.radius, dist + 0.01) >= dist
+        out = analyse(d, self.robot.radius, ga, reach, p["d_s"], p["s_max"],
+                      obs.scan.max_range)
+        out["d"] = d
+        out["target"] = tgt
+        return out
+
+    def step(self, obs: Observation) -> Command:
+        """One control period (see the module notes)."""
+        p = self.params
+        st = obs.state
+        ev = self.evaluate(obs)
+        if self.record:
+            self.last_debug = {"nd": ev}
+        ox, oy = scan_xy(obs)
+        clearance = self.robot.radius + p["safety_margin"]
+        if ev["situation"] is None:
+            self.blocked += 1
+            tgt = ev["target"]
+            head = math.atan2(tgt[1] - st.y, tgt[0] - st.x)
+            cmd = steer(self.robot, st, head, 0.0, obs.dt, ox, oy, clearance)
+            return cmd._replace(flag="blocked", note="ND: no region to move to")
+        self.counts[ev["situation"]] += 1
+        vmax = p["speed"] if p["speed"] > 0 else self.robot.max_speed
+        speed = vmax
+        if ev["low_safety"]:
+            speed = vmax * max(ev["clearance"], 0.0) / p["d_s"]
+        dist = math.hypot(self.goal[0] - st.x, self.goal[1] - st.y)
+        speed = min(speed, math.sqrt(2.0 * self.robot.max_accel * dist))
+        return steer(self.robot, st, ev["theta"], speed, obs.dt, ox, oy, clearance)
+
+    def report(self) -> dict[str, Any]:
+        """Control steps spent in each situation, and without a region."""
+        return {"situations": dict(self.counts), "steps_without_region": self.blocked}
