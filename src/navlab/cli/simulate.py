@@ -18,7 +18,11 @@ import click
 
 from navlab.core.errors import EXIT_NO_PATH, EXIT_OK, InvalidOption
 
-__all__ = ["simulate", "summarize"]
+__all__ = ["compare_table", "simulate", "summarize"]
+
+#: The events the text output lists (of the first run).
+_SHOWN = ("collision", "no path", "stuck", "unreachable", "hit", "leave", "loop",
+          "local minimum")
 
 
 def _echo(text: str = "") -> None:
@@ -117,11 +121,14 @@ def _line(r: Any) -> str:
 @click.option("--trajectory", type=click.Path(path_type=Path), default=None,
               metavar="FILE.csv", help="The (first) run's trajectory as CSV.")
 @click.option("--list-controllers", is_flag=True, help="List the local controllers.")
+@click.option("--compare", "compare", default=None, metavar="A,B,...",
+              help="Run each of these controllers on the scenario with the same seeds "
+              "and print one table (with --plot: their first trials on one map).")
 def simulate(scenario: str | None, list_: bool, controller: str | None, planner: str | None,
              replanner: str | None, params: tuple[str, ...], seed: int, trials: int,
              time_limit: float | None,
              json_out: bool, plot: Path | None, gif: Path | None, trajectory: Path | None,
-             list_controllers: bool) -> int:
+             list_controllers: bool, compare: str | None) -> int:
     """Drive a simulated robot through SCENARIO (a built-in name or a YAML file).
 
     A global planner plans on the robot's known map, a local controller drives, the
@@ -153,6 +160,14 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
     if time_limit is not None and not (math.isfinite(time_limit) and time_limit > 0):
         raise InvalidOption(f"--time-limit must be a number of seconds > 0, got {time_limit}")
     scen = load_scenario(scenario)
+    if compare is not None:
+        for flag, given in (("--controller", controller), ("--gif", gif),
+                            ("--trajectory", trajectory), ("--param", params or None)):
+            if given is not None:
+                raise InvalidOption(f"{flag} does not go with --compare (each controller "
+                                    "runs with its own default parameters)")
+        return _compare(scen, compare, planner=planner, replanner=replanner, seed=seed,
+                        trials=trials, time_limit=time_limit, json_out=json_out, plot=plot)
     extra = _parse_params(params)
     if controller is not None:
         from navlab.local import registry
@@ -220,10 +235,110 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
                   f"{sm['collisions_total']}")
         for r in runs[:1]:
             for ev in r.events:
-                if ev["kind"] in ("collision", "no path", "stuck", "unreachable"):
+                if ev["kind"] in _SHOWN:
                     _echo(f"  t={ev['t']:.1f} s {ev['kind']}: {ev['note']}")
         for flag, path in (("picture", plot), ("animation", gif), ("trajectory", trajectory)):
             if path is not None:
                 _echo(f"{flag}: {path}")
     return EXIT_OK if all(r.success for r in runs) else EXIT_NO_PATH
 
+
+
+def compare_table(rows: list[tuple[str, dict[str, Any]]]) -> list[str]:
+    """The comparison table's lines: one row per controller from its :func:`summarize`.
+
+    Examples
+    --------
+    >>> from types import SimpleNamespace as R
+    >>> run = R(success=True, reason="goal reached", time_s=10.0, path_length_m=5.0,
+    ...         min_clearance_m=0.3, collisions=0, replans=0, compute_ms_median=0.5)
+    >>> print("\\n".join(compare_table([("bug2", summarize([run]))])))
+    controller       success   time s  length m  clearance m  collisions  step ms  reasons
+    bug2                 1/1     10.0      5.00        0.300           0    0.500  goal reached 1
+    """
+
+    def num(v: float | None, fmt: str) -> str:
+        return "-" if v is None else format(v, fmt)
+
+    out = [f"{'controller':<14} {'success':>9} {'time s':>8} {'length m':>9} "
+           f"{'clearance m':>12} {'collisions':>11} {'step ms':>8}  reasons"]
+    for name, sm in rows:
+        reasons = ", ".join(f"{k} {v}" for k, v in sm["reasons"].items())
+        out.append(f"{name:<14} {str(sm['successes']) + '/' + str(sm['trials']):>9} "
+                   f"{num(sm['time_s_mean'], '.1f'):>8} "
+                   f"{num(sm['path_length_m_mean'], '.2f'):>9} "
+                   f"{num(sm['min_clearance_m_min'], '.3f'):>12} "
+                   f"{sm['collisions_total']:>11} "
+                   f"{num(sm['compute_ms_median_mean'], '.3f'):>8}  {reasons}")
+    return out
+
+
+def _compare(scen: Any, names: str, *, planner: str | None, replanner: str | None, seed: int,
+             trials: int, time_limit: float | None, json_out: bool, plot: Path | None) -> int:
+    """``--compare``: every named controller on the same scenario and seeds."""
+    from navlab.local import registry
+    from navlab.sim.navigator import simulate as run_one
+
+    wanted = [n.strip() for n in names.split(",") if n.strip()]
+    if not wanted:
+        raise InvalidOption("--compare: give controller names separated by commas, e.g. "
+                            "--compare dwa,vfh,nd")
+    if len(set(wanted)) != len(wanted):
+        raise InvalidOption(f"--compare: a controller is named twice in {names!r}")
+    for n in wanted:
+        registry.get(n)
+    if planner is not None and planner != "none":
+        from navlab.planners import registry as planners
+
+        planners.get(planner)
+    results: list[tuple[str, list[Any]]] = []
+    show = sys.stderr.isatty() and not json_out
+    total = len(wanted) * trials
+    done = 0
+    for name in wanted:
+        sc = scen.with_overrides(controller=name, planner=planner, time_limit=time_limit,
+                                 replanner=replanner)
+        if name == scen.controller:
+            sc = sc.with_overrides(controller_params=dict(scen.controller_params))
+        runs = []
+        for k in range(trials):
+            runs.append(run_one(sc, seed=seed + k))
+            done += 1
+            if show:
+                print(f"\r{name}: trial {k + 1}/{trials} ({done}/{total})", end=" " * 8,
+                      file=sys.stderr, flush=True)
+        results.append((name, runs))
+    if show:
+        print(file=sys.stderr)
+    plan_name = results[0][1][0].planner
+    if plot is not None:
+        from navlab.viz.sim import plot_run
+
+        plot_run([runs[0] for _, runs in results], plot,
+                 title=f"{scen.name}: " + ", ".join(wanted)
+                 + (f" + {plan_name}" if plan_name != "none" else " alone")
+                 + f" (seed {seed})")
+    rows = [(name, summarize(runs)) for name, runs in results]
+    if json_out:
+        _echo(json.dumps({
+            "scenario": scen.name, "planner": plan_name,
+            "seeds": list(range(seed, seed + trials)),
+            "controllers": [{"controller": name, "summary": sm,
+                             "trials": [r.to_dict() for r in runs]}
+                            for (name, sm), (_, runs) in zip(rows, results, strict=True)],
+        }))
+    else:
+        limit = scen.with_overrides(time_limit=time_limit).sim.time_limit
+        head = f"{scen.name}: " + ("alone" if plan_name == "none" else f"with {plan_name}")
+        _echo(head + f", seeds {seed}..{seed + trials - 1}, dt {scen.sim.dt:g} s, "
+              f"time limit {limit:g} s")
+        for line in compare_table(rows):
+            _echo("  " + line)
+        for name, runs in results:
+            for ev in runs[0].events:
+                if ev["kind"] in ("unreachable", "local minimum", "collision"):
+                    _echo(f"  {name} (seed {runs[0].seed}) t={ev['t']:.1f} s "
+                          f"{ev['kind']}: {ev['note']}")
+        if plot is not None:
+            _echo(f"picture: {plot}")
+    return EXIT_OK if any(r.success for _, runs in results for r in runs) else EXIT_NO_PATH
