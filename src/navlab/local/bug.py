@@ -17,8 +17,9 @@ Both alternate two behaviours:
 
 They differ in where the robot leaves the boundary (a **leave point** ``L``):
 
-* **Bug1** circles the whole obstacle back to ``H`` (within ``tolerance`` metres,
-  after having gone further away than twice that), remembering the point of the
+* **Bug1** circles the whole obstacle back to ``H`` (its closest approach to ``H``
+  within ``2 tolerance`` metres on the same stretch of boundary, after having gone
+  further away), remembering the point of the
   boundary closest to the goal and how far along it lies; then it goes back there
   the shorter way round (reversing its ``follow`` side if that is the way) and
   leaves. If at that point the goal's direction is blocked (the disc cannot slide
@@ -65,6 +66,7 @@ __all__ = ["Bug1", "Bug2", "BugBase"]
 _HIT_EPS = 0.02      # metres of slide left when the robot counts as stopped at an obstacle
 _PROGRESS = 0.05     # metres closer to the goal than H that a Bug2 leave point must be
 _SMOOTH = 0.1        # metres: returns this much beyond the nearest one shape the normal
+_TRACK = 0.3         # metres from the last boundary point where the next one is looked for
 
 
 class BugBase(Controller):
@@ -107,6 +109,9 @@ class BugBase(Controller):
         self.hit_at = (state.x, state.y)
         self.s = 0.0          # metres along the boundary since H
         self.away = False     # has it gone more than 2 x tolerance from H
+        self._dist: dict[str, float] = {}
+        self._anchor: tuple[float, float] | None = None       # the boundary point followed
+        self._hit_anchor: tuple[float, float] | None = None   # ... when it was at H
         self._prev = (state.x, state.y)
 
     @property
@@ -145,10 +150,23 @@ class BugBase(Controller):
         if len(ox) == 0:  # nothing in range: curl towards the side the boundary was on
             return steer(self.robot, st, st.theta + self.side * math.pi / 3,
                          p["follow_speed"], obs.dt, ox, oy, self.clearance)
-        dx = st.x - ox
-        dy = st.y - oy
+        # track the obstacle being followed: the returns near the last boundary point
+        # (which slides along it, and round a concave corner onto the next wall), so
+        # that a neighbouring obstacle does not take over
+        bx, by = ox, oy
+        if self._anchor is not None:
+            ax, ay = self._anchor
+            keep = (ox - ax) ** 2 + (oy - ay) ** 2 <= _TRACK ** 2
+            if keep.any():
+                bx, by = ox[keep], oy[keep]
+        dx = st.x - bx
+        dy = st.y - by
         d2 = dx * dx + dy * dy
-        dmin = math.sqrt(float(np.min(d2)))
+        kmin = int(np.argmin(d2))
+        self._anchor = (float(bx[kmin]), float(by[kmin]))
+        if self._hit_anchor is None:
+            self._hit_anchor = self._anchor
+        dmin = math.sqrt(float(d2[kmin]))
         # the boundary's normal: the directions from the returns within 10 cm of the
         # nearest one, nearer ones weighing more (at a concave corner, the bisector)
         d = np.sqrt(d2)
@@ -255,12 +273,31 @@ class BugBase(Controller):
             return cmd if cmd is not None else self._follow(obs, ox, oy)
         return self._follow(obs, ox, oy)
 
+    def passing(self, key: str, d: float, anchor: tuple[float, float] | None) -> bool:
+        """Whether the robot has just passed a point ``d`` metres away (``key`` names it).
+
+        Passed: it follows the same stretch of boundary as it did there (its boundary
+        point within ``tolerance`` of ``anchor``, the one it followed then; not the
+        facing wall of a corridor), and it came within ``tolerance`` of the point, or
+        within twice that and is now moving away from it (the closest approach of
+        this pass: boundary following retraces its curve only to within centimetres).
+        """
+        tol = self.params["tolerance"]
+        prev = self._dist.get(key, math.inf)
+        self._dist[key] = d
+        if anchor is not None and self._anchor is not None and math.hypot(
+                self._anchor[0] - anchor[0], self._anchor[1] - anchor[1]) > tol:
+            return False
+        return d <= tol or (prev <= 2.0 * tol and d > prev)
+
     def closed_loop(self, obs: Observation) -> bool:
         """Whether the robot is back at ``H`` after going round."""
         st = obs.state
         tol = self.params["tolerance"]
-        return (self.away and self.s > 4.0 * tol
-                and math.hypot(st.x - self.hit_at[0], st.y - self.hit_at[1]) <= tol)
+        d = math.hypot(st.x - self.hit_at[0], st.y - self.hit_at[1])
+        if not (self.away and self.s > 4.0 * tol):
+            return False
+        return self.passing("hit", d, self._hit_anchor)
 
     def report(self) -> dict[str, Any]:
         """Hit and leave points, loops, metres along boundaries, and the outcome."""
@@ -283,6 +320,7 @@ class Bug1(BugBase):
         self.best = (st.x, st.y)
         self.best_s = 0.0
         self.best_d = math.hypot(self._target[0] - st.x, self._target[1] - st.y)
+        self.best_anchor: tuple[float, float] | None = None
         self.return_s = 0.0
         self.perimeter = 0.0
 
@@ -294,6 +332,7 @@ class Bug1(BugBase):
             d = math.hypot(self._target[0] - st.x, self._target[1] - st.y)
             if d < self.best_d:
                 self.best, self.best_s, self.best_d = (st.x, st.y), self.s, d
+                self.best_anchor = self._anchor
             if self.closed_loop(obs):
                 self.perimeter = self.s
                 where = [round(self.best[0], 4), round(self.best[1], 4)]
@@ -314,7 +353,8 @@ class Bug1(BugBase):
             return None
         # return to the closest point
         self.return_s = self.s - self.s_return_start
-        near = math.hypot(st.x - self.best[0], st.y - self.best[1]) <= tol
+        near = self.passing("closest", math.hypot(st.x - self.best[0], st.y - self.best[1]),
+                            self.best_anchor)
         if near or self.return_s > self.perimeter + 1.0:
             if self._can_leave(obs, ox, oy, self._target):
                 self.s = self.s_return_start + self.return_s
