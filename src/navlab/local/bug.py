@@ -132,8 +132,11 @@ class BugBase(Controller):
         p = self.params
         dist = math.hypot(tgt[0] - st.x, tgt[1] - st.y)
         g = math.atan2(tgt[1] - st.y, tgt[0] - st.x)
-        cap = dist + self.d_follow + 1.0
-        free = free_distance(ox, oy, st.x, st.y, g, self.d_follow, cap)
+        # alone, an obstacle is hit at the follow distance; following a global path
+        # (planned with its own clearance), only when the robot itself would touch it
+        reach = self.d_follow if obs.path is None else self.clearance
+        cap = dist + reach + 1.0
+        free = free_distance(ox, oy, st.x, st.y, g, reach, cap)
         if free < dist and free <= _HIT_EPS:
             return None, free
         cruise = p["speed"] if p["speed"] > 0 else self.robot.max_speed

@@ -1,0 +1,71 @@
+"""The potential-field controller: it stands on navlab.fields.potential, repels on the
+robot's clearance, and stops and reports the local minimum of the U."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from navlab.core.errors import InvalidOption
+from navlab.fields.potential import PointObstacles, PotentialField
+from navlab.local.potential import PotentialController, RimClearance
+from navlab.sim import load_scenario, simulate
+from navlab.sim.robot import RobotSpec, State
+
+from ._scans import arc, observation
+
+ROBOT = RobotSpec(radius=0.2, max_speed=0.6, max_omega=1.5)
+
+
+def test_the_u_traps_local_minimum_is_reported_where_it_is():
+    run = simulate(load_scenario("u-trap").with_overrides(controller="potential",
+                                                           planner="none"), seed=0)
+    assert run.reason == "stuck" and not run.success and run.collisions == 0
+    ev = [e for e in run.events if e["kind"] == "local minimum"]
+    assert len(ev) == 1
+    x, y = ev[0]["where"]
+    # inside the U: between its arms (y 2.6 to 5.4), in front of its back (x < 6.0)
+    assert 3.8 < x < 6.0 and 2.6 < y < 5.4
+    assert run.controller_report["stall_at"] == pytest.approx([x, y], abs=1e-3)
+    # the run ended there, at once: the navigator's own no-progress rule did not fire
+    stuck = [e for e in run.events if e["kind"] == "stuck"]
+    assert len(stuck) == 1 and "local minimum" in stuck[0]["note"]
+    final = run.trajectory[-1, 1:3]
+    assert math.dist(final, (x, y)) < 0.3
+
+
+def test_the_field_is_the_shared_one_and_repels_on_the_clearance():
+    s = State(5.0, 5.0, 0.0)
+    post = arc(5.8, 5.0, 0.1, 0, 2 * math.pi, 0.01)
+    obs = observation(post, s, goal=(9.0, 5.0))
+    c = PotentialController(ROBOT)
+    c.reset((9.0, 5.0), s)
+    f = c.field(obs)
+    assert isinstance(f, PotentialField) and f.combine == "sum"
+    # its force is minus the gradient of its potential (central differences)
+    x = np.array([5.0, 5.1])
+    h = 1e-5
+    num = -np.array([(f.value(x + e)[0] - f.value(x - e)[0]) / (2 * h)
+                     for e in (np.array([h, 0.0]), np.array([0.0, h]))])
+    np.testing.assert_allclose(f.force(x)[0], num, rtol=1e-4, atol=1e-6)
+    # the clearance is measured from the robot's rim
+    rim = RimClearance(PointObstacles(post), ROBOT.radius)
+    rho, _ = rim.distance([(5.0, 5.0)])
+    assert rho[0] == pytest.approx(0.7 - ROBOT.radius, abs=1e-3)
+    # the post straight ahead pushes back: the force points less at the goal
+    assert f.force([(5.0, 5.0)])[0][0] < PotentialField(
+        (9.0, 5.0), PointObstacles(np.zeros((0, 2)))).force([(5.0, 5.0)])[0][0]
+
+
+def test_the_known_map_as_the_source():
+    scen = load_scenario("corridor-box").with_overrides(
+        controller="potential", planner="none",
+        controller_params={"source": "map", "combine": "nearest"})
+    run = simulate(scen, seed=0)
+    assert run.collisions == 0 and run.reason in ("stuck", "goal reached", "time limit")
+    with pytest.raises(InvalidOption, match="combine: nearest"):
+        PotentialController(ROBOT, {"source": "map", "combine": "sum"})
+    with pytest.raises(InvalidOption, match="rho0"):
+        PotentialController(ROBOT, {"rho0": 0.0})
