@@ -97,7 +97,7 @@ def test_an_obstacle_in_the_security_zone_on_one_side_is_LS1_and_turns_away():
 def test_obstacles_in_the_security_zone_on_both_sides_are_LS2_and_centre_the_robot():
     s = State(5.0, 5.0, 0.0)
     corridor = np.vstack([segment(4.0, 5.42, 7.0, 5.42), segment(4.0, 4.58, 7.0, 4.58)])
-    c, ev = evaluate(corridor, s, (9.0, 5.0))
+    _, ev = evaluate(corridor, s, (9.0, 5.0))
     assert ev["situation"] == "LS2"
     assert abs(deg(ev["theta"])) < 3.0
     # off centre, nearer the lower wall: it turns up, towards the side with more room

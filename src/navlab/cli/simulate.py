@@ -245,14 +245,14 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
 
 
 def compare_table(rows: list[tuple[str, dict[str, Any]]]) -> list[str]:
-    """The comparison table's lines: one row per controller from its :func:`summarize`.
+    r"""The comparison table's lines: one row per controller from its :func:`summarize`.
 
     Examples
     --------
     >>> from types import SimpleNamespace as R
     >>> run = R(success=True, reason="goal reached", time_s=10.0, path_length_m=5.0,
     ...         min_clearance_m=0.3, collisions=0, replans=0, compute_ms_median=0.5)
-    >>> print("\\n".join(compare_table([("bug2", summarize([run]))])))
+    >>> print("\n".join(compare_table([("bug2", summarize([run]))])))
     controller       success   time s  length m  clearance m  collisions  step ms  reasons
     bug2                 1/1     10.0      5.00        0.300           0    0.500  goal reached 1
     """

@@ -330,7 +330,6 @@ class Bug1(BugBase):
     def _while_following(self, obs: Observation, ox: np.ndarray,
                          oy: np.ndarray) -> Command | None:
         st = obs.state
-        tol = self.params["tolerance"]
         if self.phase == "circle":
             d = math.hypot(self._target[0] - st.x, self._target[1] - st.y)
             if d < self.best_d:
@@ -380,13 +379,15 @@ class Bug2(BugBase):
     def _on_hit(self, obs: Observation) -> None:
         st = obs.state
         self.hit_d = math.hypot(self._target[0] - st.x, self._target[1] - st.y)
+        self._last: tuple[float, float] | None = None
         self._side_prev = self._mline_side(st.x, st.y)
 
     def _mline_side(self, x: float, y: float) -> float:
         (sx, sy), (gx, gy) = self._mline
         return (gx - sx) * (y - sy) - (gy - sy) * (x - sx)
 
-    def _mline_point(self, ax: float, ay: float, bx: float, by: float) -> tuple[float, float] | None:
+    def _mline_point(self, ax: float, ay: float, bx: float,
+                     by: float) -> tuple[float, float] | None:
         """Where the step from a to b meets the m-line segment (or comes within 2 cm of it)."""
         (sx, sy), (gx, gy) = self._mline
         ux, uy = gx - sx, gy - sy
@@ -408,7 +409,7 @@ class Bug2(BugBase):
     def _while_following(self, obs: Observation, ox: np.ndarray,
                          oy: np.ndarray) -> Command | None:
         st = obs.state
-        prev = self._last if hasattr(self, "_last") and self._last is not None else self.hit_at
+        prev = self._last if self._last is not None else self.hit_at
         self._last = (st.x, st.y)
         c = self._mline_point(prev[0], prev[1], st.x, st.y)
         if c is not None:
@@ -424,6 +425,7 @@ class Bug2(BugBase):
                 "closer to the goal")
         return None
 
-    def _hit(self, obs: Observation) -> None:
+    def reset(self, goal: tuple[float, float], state: State) -> None:
+        """Start a run."""
         self._last = None
-        super()._hit(obs)
+        super().reset(goal, state)

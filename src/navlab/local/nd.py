@@ -151,7 +151,7 @@ def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
     R = robot_radius
     depth = np.where(np.isfinite(d), d, max_range + 4.0 * R)
     regs = regions(depth, R)
-    gi = int(round((goal_angle % (2.0 * math.pi)) / step)) % n
+    gi = round((goal_angle % (2.0 * math.pi)) / step) % n
     clear = depth - R
     k_obs = int(np.argmin(clear))
     c_obs = float(clear[k_obs])

@@ -189,7 +189,7 @@ class PotentialController(Controller):
         mag = float(np.hypot(force[0], force[1]))
         if self.record:
             self.last_debug = {"force": force.tolist()}
-        window = max(int(round(p["stall_time"] / obs.dt)), 2)
+        window = max(round(p["stall_time"] / obs.dt), 2)
         self._history.append((st.x, st.y))
         while len(self._history) > window:
             self._history.popleft()

@@ -11,7 +11,8 @@ paper; angles in the world frame, sector ``k`` centred at ``k alpha``):
    ``c_ij = 1`` (the paper accumulates readings in a histogram grid; a 360-beam scan
    sees every cell in its range each period).
 2. **Primary polar histogram**: a cell at distance ``d_ij`` and direction ``beta_ij``
-   (placed at its nearest return) has magnitude ``m_ij = c_ij^2 (a - b d_ij^2)``, with ``a - b d_max^2 = 1`` at the
+   (placed at its nearest return) has magnitude ``m_ij = c_ij^2 (a - b d_ij^2)``,
+   with ``a - b d_max^2 = 1`` at the
    window's radius ``d_max``, and is **enlarged** by
    ``gamma_ij = arcsin(r_rs / d_ij)``, ``r_rs = robot radius + d_s``:
    ``H^p_k = sum m_ij`` over the cells with ``k alpha`` in
@@ -139,7 +140,8 @@ class VFHPlus(Controller):
     """
 
     name: ClassVar[str] = "vfh"
-    summary: ClassVar[str] = "VFH+ (Ulrich & Borenstein 1998): masked polar histogram, valleys, cost"
+    summary: ClassVar[str] = ("VFH+ (Ulrich & Borenstein 1998): masked polar histogram, "
+                              "valleys, cost")
     defaults: ClassVar[dict[str, Any]] = {
         "alpha": 5.0,
         "w_s": 33,
@@ -161,7 +163,7 @@ class VFHPlus(Controller):
         """Start a run."""
         super().reset(goal, state)
         p = self.params
-        self.n = max(int(round(360.0 / p["alpha"])), 4)
+        self.n = max(round(360.0 / p["alpha"]), 4)
         self.binary = np.zeros(self.n, dtype=bool)
         self.k_prev = self.sector_of(state.theta)
         self._local = LocalGoal(p["lookahead"], self.robot.radius + p["safety_margin"])
@@ -307,7 +309,7 @@ class VFHPlus(Controller):
             return cmd._replace(flag="blocked", note="VFH+: no opening in the masked histogram")
         self.k_prev = k
         vmax = p["speed"] if p["speed"] > 0 else self.robot.max_speed
-        kk = int(round(k)) % self.n
+        kk = round(k) % self.n
         h_c = min(float(ev["primary"][kk]), p["h_m"])
         speed = vmax * (1.0 - h_c / p["h_m"])
         dist = math.hypot(self.goal[0] - st.x, self.goal[1] - st.y)

@@ -1,9 +1,10 @@
 name: clutter
 description: >
-  A field of small round obstacles the map does not show, 12 x 6 m: 0.3 m posts on a
-  staggered 1.1 m lattice, jittered, between the robot and the goal. VFH+ and the
-  Nearness Diagram thread the gaps; a potential field is pushed back by the posts on
-  either side of a gap and oscillates or stalls in front of it.
+  A cluttered field of small obstacles the map does not show, 12 x 6 m: 0.3 m posts
+  on a staggered lattice about 1.5 m apart (jittered), between the robot and the
+  goal. VFH+ and the Nearness Diagram thread the gaps; a potential field, pushed back
+  by the posts ahead, stalls in front of them (a local minimum). Run alone; give
+  --planner astar for the navigator.
 map:
   room: [12.0, 6.0]
   resolution: 0.1
@@ -35,6 +36,6 @@ start: [1.0, 3.0]
 heading_deg: 0
 goal: [11.0, 3.0]
 sensor: {beams: 360, fov_deg: 360, max_range: 4.0, noise_std: 0.01}
-planner: {name: astar, margin: 0.1}
+planner: {name: none}
 controller: {name: vfh}
 sim: {dt: 0.1, time_limit: 90}
