@@ -182,7 +182,8 @@ def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
     if region is not None:
         out["s_od"] = region["end"] if sigma >= 0 else region["start"]
     # which sides of the gap's direction the obstacles in the security zone are on
-    rel = np.array([wrap_angle(i * step - theta_rd) for i in range(n)])
+    sec = np.arange(n) * step
+    rel = (sec - theta_rd + math.pi) % (2.0 * math.pi) - math.pi
     inside = clear < d_s
     left = bool(np.any(inside & (rel > 1e-9)))
     right = bool(np.any(inside & (rel < -1e-9)))
@@ -208,7 +209,7 @@ def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
             gamma = (math.pi - abs(phi)) * (1.0 - max(c_obs, 0.0) / d_s)
             theta = theta_gap - math.copysign(gamma, phi)
         else:
-            rel_g = np.array([wrap_angle(i * step - theta_gap) for i in range(n)])
+            rel_g = (sec - theta_gap + math.pi) % (2.0 * math.pi) - math.pi
             lmask = inside & (rel_g > 0)
             rmask = inside & (rel_g < 0)
             if not lmask.any() or not rmask.any():   # both sides of theta_rd, one of theta_gap
