@@ -89,7 +89,7 @@ def test_an_obstacle_in_the_security_zone_on_one_side_is_LS1_and_turns_away():
     assert ev["situation"] == "LS1"
     # away from the post: to the right of the goal's direction, more as it comes closer
     assert deg(ev["theta"]) < -1.0
-    closer = arc(5.3, 5.25, 0.1, 0, 2 * math.pi)
+    closer = arc(5.38, 5.3, 0.1, 0, 2 * math.pi)
     _, ev2 = evaluate(closer, s, (9.0, 5.0))
     assert ev2["situation"] == "LS1" and deg(ev2["theta"]) < deg(ev["theta"])
 

@@ -12,8 +12,14 @@ scan, and has one action law for each. Each control period (world angles; sector
    into it is a valley; the selected region is the one whose rising gap ``s_rd``
    is closest to the goal's direction (``s_od`` is its other end). When the robot
    can slide straight to the goal (its disc meets no return on the way), the goal's
-   direction is itself the gap. (The paper checks the selected region for a free
-   path to the gap, its *free walking area*; here that check is the gap's width.)
+   direction is itself the gap. A gap is used only if the robot fits through it
+   and can get there: from the obstacle point ``A`` on its near side to the nearest
+   point ``B`` of the region (or of the obstacle beyond it) is more than ``2 R``, and
+   the robot's disc slides in a straight line, past every point of the diagram, in
+   the direction ``atan((R + d_s) / |A|)`` past ``A`` (at most half-way to ``B``)
+   until it is abreast of ``A``. (The paper checks the selected
+   region for a free path to the gap, its *free walking area*; this is a simpler
+   check of the same kind.)
 4. **The situation table**:
 
    ====================================================  ========
@@ -33,12 +39,15 @@ scan, and has one action law for each. Each control period (world angles; sector
 
    * HSGR: the goal's direction.
    * HSWR: ``theta_rd + sigma s_max / 2`` sectors (into the region, past the edge).
-   * HSNR: the middle of the region, between ``s_rd`` and ``s_od``.
+   * HSNR: through the region's gap, in that direction past ``A`` (the paper takes
+     the bisector of ``s_rd`` and ``s_od``; a narrow region can be bounded by a near
+     and a far obstacle, whose bisector grazes the near one).
    * LS1: towards the gap past its edge by ``alpha = atan((R + d_s) / d_rd)``
      (``d_rd`` the distance of the gap's near side), turned away from the closest
      obstacle by ``gamma = (pi - |theta_obs - theta_gap|) (1 - c_obs / d_s)``
      (``c_obs`` its distance from the robot's edge): the closer and the more in front
-     of the gap's direction, the harder (an obstacle straight behind, not at all).
+     of the gap's direction, the harder (an obstacle straight behind, not at all; one
+     within 10 degrees of straight ahead is passed on the region's side).
    * LS2: the bisector of the closest obstacles on either side of the gap's
      direction, turned towards the side with more room by
      ``(pi/4) (c_left - c_right) / d_s``.
@@ -63,6 +72,8 @@ from navlab.local.registry import register
 from navlab.sim.robot import Command, State, wrap_angle
 
 __all__ = ["SITUATIONS", "NearnessDiagram", "analyse", "nearness", "regions", "situation"]
+
+_AHEAD = math.radians(10.0)   # an obstacle within this of the gap's direction is "ahead"
 
 #: The situations of the table, in its order.
 SITUATIONS = ("LS1", "LS2", "HSGR", "HSWR", "HSNR")
@@ -136,6 +147,50 @@ def _in_region(i: int, r: dict[str, Any], n: int) -> bool:
     return (i - r["start"]) % n < r["width"]
 
 
+def _gap(depth: NDArray[np.float64], edge: int, sigma: int, region: dict[str, Any],
+         R: float, d_s: float, far: float) -> tuple[float, float, bool]:
+    """The gap at a region's rising ``edge``: width, aim and whether it can be reached.
+
+    The width (m) runs from the obstacle point ``A`` on the gap's near side to the
+    nearest point ``B`` of the region or of the far side beyond it (infinite when
+    nothing is seen there: ``depth >= far``). The robot aims
+    past ``A`` by ``atan((R + d_s) / |A|)`` (at most half-way round to ``B`` when ``B``
+    is not more than ``2 R`` deeper than ``A``); the gap
+    can be reached when the robot's disc slides that way, past every point of the
+    diagram, until it is abreast of ``A``. Returns ``(width, aim, reachable)``.
+    """
+    n = len(depth)
+    step = 2.0 * math.pi / n
+    near = (edge - sigma) % n
+    other = (region["start"] - 1) % n if sigma < 0 else (region["end"] + 1) % n
+    idx = np.array([(region["start"] + k) % n for k in range(region["width"])] + [other])
+    ax, ay = depth[near] * math.cos(near * step), depth[near] * math.sin(near * step)
+    ra = math.hypot(ax, ay)
+    th_a = math.atan2(ay, ax)
+    idx = idx[depth[idx] < far]          # the obstacles seen across the gap
+    width, half = math.inf, math.pi
+    if len(idx):
+        qx, qy = depth[idx] * np.cos(idx * step), depth[idx] * np.sin(idx * step)
+        dist = np.hypot(qx - ax, qy - ay)
+        k = int(np.argmin(dist))
+        width = float(dist[k])
+        if float(depth[idx[k]]) <= ra + 2.0 * R:    # B about as near as A: stay between
+            half = abs(wrap_angle(math.atan2(qy[k], qx[k]) - th_a)) / 2.0
+    aim = th_a + sigma * min(math.atan2(R + d_s, ra), half)
+    ang = np.arange(n) * step
+    px, py = depth * np.cos(ang), depth * np.sin(ang)
+    reach = ra
+    free = free_distance(np.ascontiguousarray(px), np.ascontiguousarray(py), 0.0, 0.0, aim,
+                         R, reach + 0.01)
+    return width, aim, free >= reach
+
+
+def _navigable(depth: NDArray[np.float64], edge: int, sigma: int, region: dict[str, Any],
+               R: float, d_s: float, far: float) -> bool:
+    width, _, reachable = _gap(depth, edge, sigma, region, R, d_s, far)
+    return width > 2.0 * R and reachable
+
+
 def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
             goal_reachable: bool, d_s: float, s_max: int, max_range: float) -> dict[str, Any]:
     """Gaps, the selected region, the situation and ``theta_sol`` from a nearness diagram.
@@ -149,7 +204,8 @@ def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
     n = len(d)
     step = 2.0 * math.pi / n
     R = robot_radius
-    depth = np.where(np.isfinite(d), d, max_range + 4.0 * R)
+    far = max_range + 4.0 * R
+    depth = np.where(np.isfinite(d), d, far)
     regs = regions(depth, R)
     gi = round((goal_angle % (2.0 * math.pi)) / step) % n
     clear = depth - R
@@ -165,15 +221,14 @@ def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
         region = next((r for r in regs if _in_region(gi, r, n)), None)
         theta_rd = goal_angle
     else:
-        best = None
+        cands = []
         for r in regs:
             for edge, rises, sg in ((r["start"], r["rise_start"], 1),
                                     (r["end"], r["rise_end"], -1)):
-                if not rises:
-                    continue
-                dist = min((edge - gi) % n, (gi - edge) % n)
-                if best is None or dist < best[0]:
-                    best = (dist, edge, sg, r)
+                if rises:
+                    cands.append((min((edge - gi) % n, (gi - edge) % n), edge, sg, r))
+        best = next((c for c in sorted(cands, key=lambda c: c[0])
+                     if _navigable(depth, c[1], c[2], c[3], R, d_s, far)), None)
         if best is None:
             return out
         _, s_rd, sigma, region = best
@@ -196,7 +251,7 @@ def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
         theta = theta_rd + sigma * (s_max / 2) * step
     elif sit == "HSNR":
         assert region is not None
-        theta = theta_rd + sigma * (region["width"] - 1) / 2 * step
+        theta = _gap(depth, s_rd, sigma, region, R, d_s, far)[1]
     else:
         if sigma != 0:
             d_rd = float(depth[(s_rd - sigma) % n])   # the gap's near side
@@ -207,7 +262,10 @@ def analyse(d: NDArray[np.float64], robot_radius: float, goal_angle: float,
         if sit == "LS1":
             phi = wrap_angle(k_obs * step - theta_gap)
             gamma = (math.pi - abs(phi)) * (1.0 - max(c_obs, 0.0) / d_s)
-            theta = theta_gap - math.copysign(gamma, phi)
+            # away from the obstacle; one nearly straight ahead is passed on the
+            # region's side (a tie broken by noise would flip the robot back and forth)
+            away = -math.copysign(1.0, phi) if abs(phi) > _AHEAD or sigma == 0 else sigma
+            theta = theta_gap + away * gamma
         else:
             rel_g = (sec - theta_gap + math.pi) % (2.0 * math.pi) - math.pi
             lmask = inside & (rel_g > 0)
