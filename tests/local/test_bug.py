@@ -13,10 +13,11 @@ So ``p_i`` is the perimeter of that grown obstacle, and ``n_i`` counts the
 segment's crossings of its boundary. The obstacles are what the world really holds:
 the random polygons rasterised onto the grid (every cell a polygon overlaps), not the
 polygons themselves; both are grown and measured with shapely, independently of the
-controller. The robot only approximates the boundary (it tracks the distance with a
-feedback law and cannot turn in place mid-curve), so the test grows the obstacles by
-``d_f + 0.05`` m when it measures ``p_i`` (a 5 cm tracking band) and checks that the
-robot's clearance while following stays inside that band.
+controller. The robot only approximates that boundary (it tracks the distance with
+a feedback law), so the test also checks that while it follows a boundary it stays
+off the obstacle and near it, and that each loop Bug1 reports is at least the
+perimeter grown by ``d_f - 0.05`` m and short of two rounds. On
+these worlds the paths come to 0.81-0.88 of Bug1's bound and 0.37-0.68 of Bug2's.
 """
 
 from __future__ import annotations
@@ -54,9 +55,19 @@ def random_world(seed: int) -> tuple[list[Polygon], tuple[float, float], tuple[f
     """One to three random convex polygons between start and goal, kept apart.
 
     Apart from each other, from the room's walls and from start and goal by more than
-    twice the follow distance, so that each grown obstacle is one obstacle of its own.
+    twice the follow distance, so that each grown obstacle is one obstacle of its own;
+    at least one of them across the straight line from start to goal.
     """
     rng = np.random.default_rng(seed)
+    while True:   # until the start-goal segment meets an obstacle
+        polys, start, goal = _draw(rng)
+        m_line = LineString([start, goal])
+        if any(p.intersects(m_line) for p in polys):
+            return polys, start, goal
+
+
+def _draw(rng: np.random.Generator) -> tuple[list[Polygon], tuple[float, float],
+                                             tuple[float, float]]:
     d_f = 0.35
     start = (1.0, float(rng.uniform(2.0, 6.0)))
     goal = (11.0, float(rng.uniform(2.0, 6.0)))
@@ -138,25 +149,30 @@ def check_following_band(run, blocks: list[Polygon], d_f: float) -> None:
         assert d.max() <= d_f + 0.35, d.max()         # it keeps to the obstacle
 
 
-@pytest.mark.parametrize("seed", range(5))
+@pytest.mark.parametrize("seed", range(6))
 def test_bug1_path_length_bound_on_random_polygons(seed):
     run, blocks, start, goal = run_world(seed, "bug1")
     assert run.success and run.collisions == 0, (run.reason, run.events[-3:])
     d_f = 0.2 + Bug1.defaults["follow_distance"]
     D = math.dist(start, goal)
     idx = met(blocks, run, d_f)
-    perim = [shapely.length(blocks[i].buffer(d_f + BAND).exterior) for i in idx]
+    assert idx, "the world puts an obstacle on the way"
+    perim = [shapely.length(blocks[i].buffer(d_f).exterior) for i in idx]
     bound = D + 1.5 * sum(perim)
     assert run.path_length_m <= bound, (run.path_length_m, bound, perim)
-    # it went round each obstacle it met once, and its loops measure that perimeter
-    for loop, i in zip(run.controller_report["loops"], idx, strict=False):
+    # it went round each obstacle it hit once: each loop (in the order of the hits) is
+    # at least the perimeter just inside the band, and well short of two rounds
+    rep = run.controller_report
+    assert len(rep["loops"]) == len(rep["hits"])
+    for loop, hit in zip(rep["loops"], rep["hits"], strict=True):
+        i = int(np.argmin([b.distance(Point(hit["where"])) for b in blocks]))
         p_in = shapely.length(blocks[i].buffer(d_f - BAND).exterior)
-        assert p_in <= loop["perimeter_m"] <= 1.1 * shapely.length(
-            blocks[i].buffer(d_f + BAND).exterior) + 0.5
+        p_out = shapely.length(blocks[i].buffer(d_f + BAND).exterior)
+        assert p_in <= loop["perimeter_m"] <= 1.5 * p_out, (loop, p_in, p_out)
     check_following_band(run, blocks, d_f)
 
 
-@pytest.mark.parametrize("seed", range(5))
+@pytest.mark.parametrize("seed", range(6))
 def test_bug2_path_length_bound_on_random_polygons(seed):
     run, blocks, start, goal = run_world(seed, "bug2")
     assert run.success and run.collisions == 0, (run.reason, run.events[-3:])
@@ -165,7 +181,7 @@ def test_bug2_path_length_bound_on_random_polygons(seed):
     m_line = LineString([start, goal])
     total = 0.0
     for i in met(blocks, run, d_f):
-        grown = blocks[i].buffer(d_f + BAND)
+        grown = blocks[i].buffer(d_f)
         crossing = m_line.intersection(grown.exterior)
         n_i = len(getattr(crossing, "geoms", [crossing])) if not crossing.is_empty else 0
         total += n_i * shapely.length(grown.exterior) / 2
