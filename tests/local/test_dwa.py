@@ -225,3 +225,42 @@ sim: {{time_limit: 30}}
     run = simulate(scen, seed=0)
     assert run.collisions == 0 and run.success, run.reason
     assert run.min_clearance_m >= 0.2
+
+
+def _faces_brute(blocked: np.ndarray, ci: int, cj: int, half: int) -> set[tuple[float, float]]:
+    """Corners and midpoints of every face between a blocked cell (or a cell beyond the
+    map edge) in the window and a free cell of the map."""
+    h, w = blocked.shape
+
+    def is_blocked(i: int, j: int) -> bool:
+        return not (0 <= i < w and 0 <= j < h) or bool(blocked[j, i])
+
+    pts = set()
+    for j in range(cj - half, cj + half + 1):
+        for i in range(ci - half, ci + half + 1):
+            if not (-1 <= i <= w and -1 <= j <= h) or not is_blocked(i, j):
+                continue
+            for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
+                if is_blocked(i + di, j + dj):
+                    continue
+                fx, fy = i + 0.5 * di, j + 0.5 * dj
+                tx, ty = 0.5 * abs(dj), 0.5 * abs(di)
+                pts |= {(fx - tx, fy - ty), (fx, fy), (fx + tx, fy + ty)}
+    return pts
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_boundary_points_are_every_open_face_including_the_map_edge(seed):
+    from navlab.local.dwa._kernels import boundary_points
+
+    rng = np.random.default_rng(seed)
+    blocked = rng.random((9, 12)) < 0.3
+    ci, cj = int(rng.integers(0, 12)), int(rng.integers(0, 9))
+    half = int(rng.integers(1, 8))
+    got = boundary_points(blocked, ci, cj, half)
+    assert {(float(x), float(y)) for x, y in got} == _faces_brute(blocked, ci, cj, half)
+    # an empty map: only its edge, as far as the window reaches
+    edge = boundary_points(np.zeros((5, 5), bool), 0, 0, 10)
+    assert {(float(x), float(y)) for x, y in edge} == _faces_brute(np.zeros((5, 5), bool),
+                                                                    0, 0, 10)
+    assert len(edge) > 0

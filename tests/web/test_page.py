@@ -97,3 +97,31 @@ def test_load_a_built_in_map_and_a_bad_request_is_shown(browser, server_url):
     assert "resolution" in page.inner_text("#message")
     assert errors == []
     page.close()
+
+
+def test_drive_the_robot_and_draw_a_wall_in_its_way(browser, server_url):
+    page, errors = open_page(browser, server_url)
+    page.evaluate("() => { const g = window.navlab.grid; g.start = [3, 12]; g.goal = [36, 12]; }")
+    page.fill("#radius", "0.15")
+    page.select_option("#controller", "dwa")
+    page.select_option("#drive-planner", "astar")
+    page.click("#drive-start")
+    page.wait_for_function("window.navlab.drive && window.navlab.drive.trail.length > 0")
+    draw_wall(page, 20, range(6, 19))    # an obstacle the robot's map does not show
+    page.wait_for_function("window.navlab.drive && window.navlab.drive.known.size > 0",
+                           timeout=60000)
+    ARTIFACTS.mkdir(exist_ok=True)
+    page.screenshot(path=str(ARTIFACTS / "playground-drive.png"))
+    page.wait_for_function("window.navlab.lastDrive !== null", timeout=120000)
+    res = page.evaluate("window.navlab.lastDrive.result")
+    assert res["reason"] == "goal reached" and res["collisions"] == 0
+    assert "goal reached" in page.inner_text("#drive-status")
+    # the robot went round the drawn wall (its track crosses column 20 outside rows 6-18)
+    trail = page.evaluate("window.navlab.lastDrive.trail")
+    near = [(x, y) for x, y in trail if abs(x - 20) < 0.5]
+    assert near and all(y < 6 - 1.4 or y > 18 + 1.4 for _, y in near)
+    grid = page.evaluate("window.navlab.grid.rows()")
+    assert all(grid[r][20] == "#" for r in range(6, 19))
+    assert any(e["kind"] == "replan" for e in res["events"])
+    assert errors == []
+    page.close()

@@ -63,7 +63,7 @@ class NavigationFunction:
         field = np.full(grid.shape, np.inf)
         if grid.in_bounds(goal):
             for r in (self.radius, 0.0):
-                space: GridMap = CSpace(grid, r).inflated if r > 0 else grid
+                space: GridMap = CSpace(grid, r, edge_is_wall=True).inflated if r > 0 else grid
                 if space.is_free(goal):
                     field = distance_field(space, goal) * f.res
                     break

@@ -25,6 +25,7 @@ from navlab.sim.world import MovingDisc, Shape, World
 # The navigator and the scenario files stand on navlab.local (the controllers), which
 # stands on the modules above: loaded on first use, so that either import order works.
 _LAZY = {
+    "Navigation": "navlab.sim.navigator",
     "SimRun": "navlab.sim.navigator",
     "simulate": "navlab.sim.navigator",
     "Scenario": "navlab.sim.scenario",
@@ -47,6 +48,7 @@ __all__ = [
     "Command",
     "KnownMap",
     "MovingDisc",
+    "Navigation",
     "RangeScanner",
     "RobotSpec",
     "Scan",

@@ -30,24 +30,36 @@ __all__ = ["KnownMap"]
 
 @njit(cache=True, nogil=True)
 def _update(static: Any, observed: Any, clear_static: bool, seg: Any, hit: Any,
-            clear_to: Any, cells: Any, tin: Any, tout: Any) -> None:  # pragma: no cover
-    """Clear along each beam up to the fraction ``clear_to`` of it, then mark the hits."""
+            clear_to: Any, explain_from: Any, known: Any, cells: Any, tin: Any,
+            tout: Any) -> None:  # pragma: no cover
+    """Clear along each beam up to the fraction ``clear_to`` of it, then mark the hits.
+
+    A beam with a hit (``hit[k, 0] >= 0``) runs to ``2 depth`` beyond its return. Its
+    return is *explained* when a cell it crosses beyond the fraction ``explain_from``
+    (``2 depth`` short of the return) was already an obstacle of ``known`` (the map
+    before this scan) or lies off the map: then it marks nothing.
+    """
     h, w = static.shape
+    mark = np.zeros(seg.shape[0], dtype=np.bool_)
     for k in range(seg.shape[0]):
         n, _ = _walk(seg[k, 0], seg[k, 1], seg[k, 2], seg[k, 3], False, EPS, static, False,
                      False, cells, tin, tout)
+        explained = False
         for m in range(n):
-            if tout[m] > clear_to[k]:
-                break
             i, j = cells[m, 0], cells[m, 1]
-            if 0 <= i < w and 0 <= j < h:
+            inside = 0 <= i < w and 0 <= j < h
+            if tout[m] <= clear_to[k] and inside:
                 observed[j, i] = False
                 if clear_static:
                     static[j, i] = False
-    for k in range(hit.shape[0]):
-        i, j = hit[k, 0], hit[k, 1]
-        if 0 <= i < w and 0 <= j < h:
-            observed[j, i] = True
+            if hit[k, 0] >= 0 and tout[m] > explain_from[k] and (not inside or known[j, i]):
+                explained = True
+        mark[k] = hit[k, 0] >= 0 and not explained
+    for k in range(seg.shape[0]):
+        if mark[k]:
+            i, j = hit[k, 0], hit[k, 1]
+            if 0 <= i < w and 0 <= j < h:
+                observed[j, i] = True
 
 
 class KnownMap:
@@ -66,8 +78,12 @@ class KnownMap:
         range noise of standard deviation ``s`` the navigator uses ``3 s + 1e-6``: a
         return that is short by less than that still marks the obstacle's cell, not the
         free cell in front of it (which a noisy scan would otherwise fill, narrowing
-        every corridor), and a long one does not clear it. (Near a corner such a
-        depth can reach the neighbouring cell: the price of noise.)
+        every corridor), and a long one does not clear it. A return *explained* by
+        the map (a known obstacle, or the map edge, within ``2 depth`` of it along the
+        beam) marks nothing: the rare return short by more than ``3 s`` in front of
+        a known wall does not put a phantom cell before it. (A return on
+        a new obstacle near a corner can still mark the neighbouring cell: the price
+        of noise.)
 
     Examples
     --------
@@ -114,23 +130,30 @@ class KnownMap:
             return np.zeros((0, 3), dtype=np.int64)
         a = scan.heading + scan.angles
         hit = np.isfinite(scan.ranges)
-        reach = np.where(hit, np.maximum(scan.ranges - self.depth, 0.0), scan.max_range)
+        d = self.depth
+        # a beam with a return runs to 2 depth beyond it; the cell depth beyond it is the
+        # one marked; clearing stops depth short of it; the return is explained by a known
+        # obstacle within [r - 2 depth, r + 2 depth]
+        end = np.where(hit, scan.ranges + 2.0 * d, scan.max_range)
+        reach = np.where(hit, np.maximum(scan.ranges - d, 0.0), scan.max_range)
         ox, oy = scan.origin
         c = f.to_cell((ox, oy))
         seg = np.empty((n, 4))
         seg[:, 0], seg[:, 1] = c[0], c[1]
-        length = np.where(hit, scan.ranges, scan.max_range) / f.res
+        length = end / f.res
         seg[:, 2] = c[0] + length * np.cos(-a)
         seg[:, 3] = c[1] + length * np.sin(-a)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            frac = np.where(length > 0, (reach / f.res) / np.maximum(length, 1e-300), 0.0)
+        safe = np.maximum(end, 1e-300)
+        frac = np.where(end > 0, reach / safe, 0.0)
+        explain = np.where(hit, np.maximum(np.where(hit, scan.ranges, 0.0) - 2.0 * d, 0.0) / safe,
+                           2.0)
         # the marked cell: just beyond the return, inside the surface it hit
-        beyond = scan.ranges[hit] + self.depth
-        hx = ox + beyond * np.cos(a[hit])
-        hy = oy + beyond * np.sin(a[hit])
-        cols = np.floor((hx - f.ox) / f.res).astype(np.int64)
-        rows = (f.height - 1 - np.floor((hy - f.oy) / f.res)).astype(np.int64)
-        cells_hit = np.stack([cols, rows], axis=1)
+        mark_at = np.where(hit, scan.ranges + d, 0.0)
+        hx = ox + mark_at * np.cos(a)
+        hy = oy + mark_at * np.sin(a)
+        cells_hit = np.stack([np.floor((hx - f.ox) / f.res),
+                              f.height - 1 - np.floor((hy - f.oy) / f.res)], axis=1)
+        cells_hit = np.where(hit[:, None], cells_hit, -1).astype(np.int64)
         cap = 8 * (int(np.max(length)) + 4)
         if self._buf.shape[0] < cap:
             self._buf = np.empty((cap, 2), dtype=np.int64)
@@ -138,7 +161,8 @@ class KnownMap:
         tout = np.empty(self._buf.shape[0])
         before = self.static | self.observed
         _update(self.static, self.observed, self.clear_static, np.ascontiguousarray(seg),
-                np.ascontiguousarray(cells_hit), np.ascontiguousarray(frac), self._buf, tin, tout)
+                np.ascontiguousarray(cells_hit), np.ascontiguousarray(frac),
+                np.ascontiguousarray(explain), before, self._buf, tin, tout)
         after = self.static | self.observed
         rows_c, cols_c = np.nonzero(before != after)
         if len(rows_c):

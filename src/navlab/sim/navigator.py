@@ -1,6 +1,7 @@
 r"""The two-layer navigator: a global plan on the known map, a local controller, re-planning.
 
-One run (:func:`simulate`) is a pure function of its scenario and seed:
+One run (:func:`simulate`, or :class:`Navigation` a period at a time) is a pure function
+of its scenario and seed:
 
 1. **Sense**: the range scan (and bumper) at the robot's pose; the scan is written
    into the robot's known map (:class:`~navlab.sim.knowledge.KnownMap`).
@@ -20,7 +21,9 @@ It stops when the goal is within ``goal_tolerance`` (``goal reached``), at a col
 (``collision``, unless ``sim.on_collision: continue``), at ``sim.time_limit``
 (``time limit``), when no path exists for two seconds on end (``no path``), when the
 robot makes no progress (``stuck``: three times with a planner, which re-plans in
-between) or when the controller says the goal cannot be reached
+between; without a planner, a controller that judges its own progress, as the Bugs
+do when they go round an obstacle away from the goal, is stuck only when it stops
+moving) or when the controller says the goal cannot be reached
 (``goal unreachable``).
 """
 
@@ -45,7 +48,8 @@ from navlab.sim.scenario import Scenario
 from navlab.sim.sensor import Scan
 from navlab.sim.world import World
 
-__all__ = ["REASONS", "REPLANNERS", "GlobalPlanner", "PlanRecord", "SimRun", "simulate"]
+__all__ = ["REASONS", "REPLANNERS", "GlobalPlanner", "Navigation", "PlanRecord", "SimRun",
+           "simulate"]
 
 #: Why a run stopped.
 REASONS = ("goal reached", "collision", "time limit", "no path", "stuck", "goal unreachable")
@@ -113,7 +117,8 @@ class GlobalPlanner:
         if self._space is None or self._version != known.version:
             from navlab.cspace import CSpace
 
-            self._space = CSpace(known.grid, self.radius)
+            # the simulated world ends at the map edge (a wall): so does the C-space
+            self._space = CSpace(known.grid, self.radius, edge_is_wall=True)
             self._version = known.version
         return self._space
 
@@ -296,6 +301,274 @@ def _make_controller(scen: Scenario) -> Controller:
     return registry.make(scen.controller, scen.robot, scen.controller_params)
 
 
+class Navigation:
+    """One run, one control period at a time; :func:`simulate` steps it to the end.
+
+    Between two :meth:`step` calls the caller may change the truth
+    (``nav.world.set_cells(cells, True)``: an obstacle put down in front of the robot;
+    the known map is not told, the robot has to sense it), which is how the playground
+    drives a robot on a page. A run stepped to the end is the same as
+    :func:`simulate`'s with the same scenario and seed.
+
+    Parameters are :func:`simulate`'s. The attributes a caller reads while it runs:
+    ``t``, ``state`` (:class:`~navlab.sim.robot.State`), ``path`` (the global plan,
+    metres, or ``None``), ``path_version``, ``scan`` (the latest
+    :class:`~navlab.sim.sensor.Scan`), ``known`` (:class:`KnownMap`), ``last_changed``
+    (the known-map cells the latest step changed, rows ``(x, y, blocked)``), ``done``
+    and ``reason``.
+
+    Examples
+    --------
+    >>> from navlab.sim import load_scenario
+    >>> nav = Navigation(load_scenario("corridor-box"), seed=1)
+    >>> while not nav.step():
+    ...     pass
+    >>> nav.reason, nav.result().collisions
+    ('goal reached', 0)
+    """
+
+    def __init__(self, scen: Scenario, *, seed: int = 0, record: bool = False,
+                 scan_every: float = 2.0,
+                 progress: Callable[[float, float], None] | None = None) -> None:
+        if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
+            raise InvalidOption(f"seed must be an integer, got {seed!r}")
+        self.scen = scen
+        self.seed = int(seed)
+        self.record = record
+        self.scan_every = scan_every
+        self.progress = progress
+        self.rng = np.random.default_rng(int(seed))
+        self.world = world = scen.world()
+        self.known = KnownMap(scen.known, clear_static=scen.clear_static,
+                              depth=3.0 * scen.sensor.noise_std + 1e-6)
+        self.ctrl = ctrl = _make_controller(scen)
+        ctrl.record = record
+        self.state = state = State(scen.start[0], scen.start[1], scen.heading)
+        # one untimed step first (on a scan of its own noise), so that the compiled kernels
+        # are loaded or built before the clock runs; then a clean start
+        ctrl.reset(scen.goal, state)
+        warm = scen.sensor.scan(world, state.x, state.y, state.theta, 0.0,
+                                np.random.default_rng(0))
+        ctrl.step(Observation(0.0, state, warm, False, KnownMap(scen.known), scen.goal,
+                              None, 0, scen.sim.dt))
+        ctrl.reset(scen.goal, state)
+        ctrl.pop_events()
+        self.gp = (GlobalPlanner(scen.planner.name, dict(scen.planner.options),
+                                 scen.planner.objective, scen.robot.radius + scen.planner.margin,
+                                 scen.planner.replanner)
+                   if scen.planner.name is not None else None)
+        self.goal = scen.goal
+        self.reach = scen.sensor.max_range
+        self.t = 0.0
+        self.steps = 0
+        self.collisions = 0
+        self.in_contact = False
+        self.length = 0.0
+        self.min_clear = math.inf
+        self.compute: list[float] = []
+        self.traj: list[tuple[float, ...]] = []
+        self.plans: list[PlanRecord] = []
+        self.scans: list[tuple[float, Scan]] = []
+        self.events: list[dict[str, Any]] = []
+        self.changes: list[tuple[float, NDArray[np.int64]]] = []
+        self.debug: list[dict[str, Any] | None] = []
+        self.path: NDArray[np.float64] | None = None
+        self.path_version = 0
+        self.cursor: PathCursor | None = None
+        self.scan: Scan | None = None
+        self.last_changed: NDArray[np.int64] = np.zeros((0, 3), np.int64)
+        self.done = False
+        self.reason = "time limit"
+        self._no_path_since: float | None = None
+        self._last_ctrl_replan = -math.inf
+        self._want_replan: str | None = "initial" if self.gp is not None else None
+        self._stuck_events = 0
+        self._best_progress = math.inf
+        self._best_at = 0.0
+        self._next_scan_keep = 0.0
+        self._retry_at = 0.0
+
+    # ------------------------------------------------------------------ helpers
+    def _clearance_now(self) -> float:
+        return self.world.clearance(self.state.x, self.state.y, self.t, self.reach)
+
+    def _progress_metric(self) -> float:
+        st, cursor = self.state, self.cursor
+        if cursor is None and self.ctrl.judges_progress:
+            return -self.length  # the controller has its own termination: it must keep moving
+        if cursor is not None:
+            cursor.update((st.x, st.y))
+            return cursor.remaining + math.hypot(*(cursor.point_at(cursor.s) - (st.x, st.y)))
+        return math.hypot(self.goal[0] - st.x, self.goal[1] - st.y)
+
+    def _log(self, kind: str, note: str = "", **extra: Any) -> None:
+        self.events.append({"t": round(self.t, 6), "kind": kind, "note": note, **extra})
+
+    def _sample(self, moving: bool = True) -> None:
+        c = self._clearance_now()
+        self.min_clear = min(self.min_clear, c)
+        st = self.state
+        if moving:
+            self.traj.append((self.t, st.x, st.y, st.theta, st.v, st.omega, st.vx, st.vy, c))
+        else:
+            self.traj.append((self.t, st.x, st.y, st.theta, 0.0, 0.0, 0.0, 0.0, c))
+
+    # ------------------------------------------------------------------ one period
+    def step(self) -> bool:
+        """Advance one control period (sense, plan, control, move); ``True`` once done."""
+        if not self.done:
+            reason = self._period()
+            if reason is not None:
+                self.reason, self.done = reason, True
+        return self.done
+
+    def _period(self) -> str | None:
+        scen, world, known, ctrl, gp = self.scen, self.world, self.known, self.ctrl, self.gp
+        robot, goal, dt = scen.robot, self.goal, scen.sim.dt
+        self._sample()
+        state = self.state
+        if math.hypot(goal[0] - state.x, goal[1] - state.y) <= scen.goal_tolerance:
+            return "goal reached"
+        if self.t >= scen.sim.time_limit - 1e-9:
+            return "time limit"
+        t = self.t
+        # ---- sense
+        scan = scen.sensor.scan(world, state.x, state.y, state.theta, t, self.rng)
+        self.scan = scan
+        changed = known.integrate(scan)
+        self.last_changed = changed
+        if self.record and len(changed):
+            self.changes.append((t, changed))
+        contact = False
+        if scen.bumper is not None:
+            contact, _ = scen.bumper.sense(world, state.x, state.y, robot.radius, t)
+            if contact:
+                f = known.frame
+                ang = np.linspace(-math.pi, math.pi, 16, endpoint=False)
+                rim = robot.radius + scen.bumper.skin
+                cells = [f.cell_of(state.x + rim * math.cos(a), state.y + rim * math.sin(a))
+                         for a in ang]
+                hit = [cl for cl in cells if 0 <= cl[0] < f.width and 0 <= cl[1] < f.height
+                       and world.true.occupancy[cl[1], cl[0]]]
+                if hit:
+                    known.mark_cells(hit)
+        keep_scan = t >= self._next_scan_keep
+        # ---- plan
+        if gp is not None:
+            if self.path is None and self._want_replan is None and t >= self._retry_at:
+                self._want_replan = "no path"
+            if (self._want_replan is None and len(changed) and self.cursor is not None
+                    and gp.blocked(known, self.cursor, robot.radius)):
+                self._want_replan = "path blocked"
+            if self._want_replan is not None:
+                why = self._want_replan
+                found, pxy, ms, expanded, note = gp.plan(known, (state.x, state.y), goal)
+                self.plans.append(PlanRecord(t, why, found, pxy, ms, expanded, note))
+                if why != "initial":
+                    self._log("replan", why, found=found)
+                keep_scan = True
+                self._want_replan = None
+                if found:
+                    self.path, self.path_version = pxy, self.path_version + 1
+                    self.cursor = PathCursor(pxy)
+                    self._no_path_since = None
+                    self._best_progress, self._best_at = self._progress_metric(), t
+                else:
+                    self.path, self.cursor = None, None
+                    if self._no_path_since is None:
+                        self._no_path_since = t
+                        self._log("no path", note)
+                    if t - self._no_path_since >= _NO_PATH_PATIENCE:
+                        return "no path"
+                    self._retry_at = t + _NO_PATH_RETRY
+        if keep_scan:
+            self.scans.append((t, scan))
+            self._next_scan_keep = t + self.scan_every
+        # ---- control
+        if gp is not None and self.path is None:
+            cmd = Command()  # nothing to follow: stop and wait for a path
+            if self.record:
+                self.debug.append(None)
+        else:
+            obs = Observation(t, state, scan, contact, known, goal, self.path,
+                              self.path_version, dt)
+            t0 = time.perf_counter()
+            cmd = ctrl.step(obs)
+            self.compute.append((time.perf_counter() - t0) * 1e3)
+            if self.record:
+                self.debug.append(ctrl.last_debug)
+            for ev in ctrl.pop_events():
+                ev = dict(ev)
+                self._log(str(ev.pop("kind")), str(ev.pop("note", "")), **ev)
+            if cmd.flag == "unreachable":
+                self._log("unreachable", cmd.note)
+                return "goal unreachable"
+            if (cmd.flag == "blocked" and gp is not None
+                    and t - self._last_ctrl_replan >= _REPLAN_PAUSE):
+                self._want_replan = "controller: " + (cmd.note or "blocked")
+                self._last_ctrl_replan = t
+            if cmd.flag == "stuck":
+                self._log("stuck", cmd.note)
+                return "stuck"
+        # ---- move
+        applied = apply_limits(robot, state, cmd, dt)
+        heading, speed, turn = motion(robot, state, applied)
+        hit_at = world.first_contact(state.x, state.y, heading, speed, turn, dt, robot.radius, t)
+        if hit_at is not None:
+            if not self.in_contact:
+                self.collisions += 1
+                self._log("collision", f"with a {hit_at.kind} obstacle",
+                          where=list(hit_at.where))
+            self.in_contact = True
+            new = integrate(robot, state, applied, hit_at.t)
+            self.length += speed * hit_at.t
+            self.state = State(new.x, new.y, new.theta)
+            if scen.sim.on_collision == "stop":
+                self.t += hit_at.t
+                self.steps += 1
+                self._sample(moving=False)
+                return "collision"
+        else:
+            self.in_contact = False
+            self.state = integrate(robot, state, applied, dt)
+            self.length += speed * dt
+        self.t = round(t + dt, 9)
+        self.steps += 1
+        if self.progress is not None:
+            self.progress(self.t, scen.sim.time_limit)
+        # ---- progress
+        m = self._progress_metric()
+        if m < self._best_progress - scen.sim.stuck_distance:
+            self._best_progress, self._best_at = m, self.t
+        elif self.t - self._best_at >= scen.sim.stuck_time:
+            self._stuck_events += 1
+            self._log("stuck", f"less than {scen.sim.stuck_distance:g} m of progress in "
+                      f"{scen.sim.stuck_time:g} s")
+            if gp is None or self._stuck_events >= _MAX_STUCK:
+                self._sample()
+                return "stuck"
+            self._want_replan = "stuck"
+            self._best_progress, self._best_at = m, self.t
+        return None
+
+    def result(self) -> SimRun:
+        """The run so far (complete once :attr:`done`)."""
+        scen = self.scen
+        return SimRun(
+            scenario=scen.name, controller=scen.controller,
+            planner=scen.planner.name or "none", seed=self.seed,
+            success=self.done and self.reason == "goal reached", reason=self.reason,
+            collisions=self.collisions, time_s=self.t, path_length_m=self.length,
+            min_clearance_m=self.min_clear, replans=max(len(self.plans) - 1, 0),
+            steps=self.steps, moving_obstacles=len(self.world.moving),
+            compute_ms=self.compute, radius=scen.robot.radius, goal=self.goal,
+            trajectory=np.array(self.traj, dtype=np.float64).reshape(-1, len(SimRun.COLUMNS)),
+            plans=self.plans, scans=self.scans, events=self.events,
+            known_changes=self.changes, known_final=self.known.grid, debug=self.debug,
+            controller_report=self.ctrl.report(), world=self.world,
+            holonomic=scen.robot.holonomic)
+
+
 def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every: float = 2.0,
              progress: Callable[[float, float], None] | None = None) -> SimRun:
     """Run one scenario (see the module notes).
@@ -318,208 +591,7 @@ def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every:
     -------
     SimRun
     """
-    if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
-        raise InvalidOption(f"seed must be an integer, got {seed!r}")
-    rng = np.random.default_rng(int(seed))
-    world = scen.world()
-    robot = scen.robot
-    dt = scen.sim.dt
-    known = KnownMap(scen.known, clear_static=scen.clear_static,
-                     depth=3.0 * scen.sensor.noise_std + 1e-6)
-    ctrl = _make_controller(scen)
-    ctrl.record = record
-    state = State(scen.start[0], scen.start[1], scen.heading)
-    # one untimed step first (on a scan of its own noise), so that the compiled kernels
-    # are loaded or built before the clock runs; then a clean start
-    ctrl.reset(scen.goal, state)
-    warm = scen.sensor.scan(world, state.x, state.y, state.theta, 0.0,
-                            np.random.default_rng(0))
-    ctrl.step(Observation(0.0, state, warm, False, KnownMap(scen.known), scen.goal,
-                          None, 0, dt))
-    ctrl.reset(scen.goal, state)
-    gp = (GlobalPlanner(scen.planner.name, dict(scen.planner.options), scen.planner.objective,
-                        robot.radius + scen.planner.margin, scen.planner.replanner)
-          if scen.planner.name is not None else None)
-    goal = scen.goal
-    reach = scen.sensor.max_range
-
-    t = 0.0
-    steps = 0
-    collisions = 0
-    in_contact = False
-    length = 0.0
-    min_clear = math.inf
-    compute: list[float] = []
-    traj: list[tuple[float, ...]] = []
-    plans: list[PlanRecord] = []
-    scans: list[tuple[float, Scan]] = []
-    events: list[dict[str, Any]] = []
-    changes: list[tuple[float, NDArray[np.int64]]] = []
-    debug: list[dict[str, Any] | None] = []
-    path: NDArray[np.float64] | None = None
-    path_version = 0
-    cursor: PathCursor | None = None
-    no_path_since: float | None = None
-    last_ctrl_replan = -math.inf
-    want_replan: str | None = "initial" if gp is not None else None
-    stuck_events = 0
-    best_progress = math.inf
-    best_at = 0.0
-    next_scan_keep = 0.0
-    reason = "time limit"
-    retry_at = 0.0
-
-    def clearance_now() -> float:
-        return world.clearance(state.x, state.y, t, reach)
-
-    def progress_metric() -> float:
-        if cursor is not None:
-            cursor.update((state.x, state.y))
-            return cursor.remaining + math.hypot(*(cursor.point_at(cursor.s)
-                                                   - (state.x, state.y)))
-        return math.hypot(goal[0] - state.x, goal[1] - state.y)
-
-    def log(kind: str, note: str = "", **extra: Any) -> None:
-        events.append({"t": round(t, 6), "kind": kind, "note": note, **extra})
-
-    while True:
-        c = clearance_now()
-        min_clear = min(min_clear, c)
-        traj.append((t, state.x, state.y, state.theta, state.v, state.omega, state.vx,
-                     state.vy, c))
-        if math.hypot(goal[0] - state.x, goal[1] - state.y) <= scen.goal_tolerance:
-            reason = "goal reached"
-            break
-        if t >= scen.sim.time_limit - 1e-9:
-            reason = "time limit"
-            break
-        # ---- sense
-        scan = scen.sensor.scan(world, state.x, state.y, state.theta, t, rng)
-        changed = known.integrate(scan)
-        if record and len(changed):
-            changes.append((t, changed))
-        contact = False
-        if scen.bumper is not None:
-            contact, _ = scen.bumper.sense(world, state.x, state.y, robot.radius, t)
-            if contact:
-                f = known.frame
-                ang = np.linspace(-math.pi, math.pi, 16, endpoint=False)
-                rim = robot.radius + scen.bumper.skin
-                cells = [f.cell_of(state.x + rim * math.cos(a), state.y + rim * math.sin(a))
-                         for a in ang]
-                hit = [cl for cl in cells if 0 <= cl[0] < f.width and 0 <= cl[1] < f.height
-                       and world.true.occupancy[cl[1], cl[0]]]
-                if hit:
-                    known.mark_cells(hit)
-        keep_scan = t >= next_scan_keep
-        # ---- plan
-        if gp is not None:
-            if path is None and want_replan is None and t >= retry_at:
-                want_replan = "no path"
-            if want_replan is None and len(changed) and cursor is not None and gp.blocked(
-                    known, cursor, robot.radius):
-                want_replan = "path blocked"
-            if want_replan is not None:
-                found, pxy, ms, expanded, note = gp.plan(known, (state.x, state.y), goal)
-                plans.append(PlanRecord(t, want_replan, found, pxy, ms, expanded, note))
-                if want_replan != "initial":
-                    log("replan", want_replan, found=found)
-                keep_scan = True
-                if found:
-                    path, path_version = pxy, path_version + 1
-                    cursor = PathCursor(path)
-                    no_path_since = None
-                    best_progress, best_at = progress_metric(), t
-                    want_replan = None
-                else:
-                    path, cursor = None, None
-                    if no_path_since is None:
-                        no_path_since = t
-                        log("no path", note)
-                    if t - no_path_since >= _NO_PATH_PATIENCE:
-                        reason = "no path"
-                        break
-                    want_replan = None
-                    retry_at = t + _NO_PATH_RETRY
-        if keep_scan:
-            scans.append((t, scan))
-            next_scan_keep = t + scan_every
-        # ---- control
-        if gp is not None and path is None:
-            cmd = Command()  # nothing to follow: stop and wait for a path
-            if record:
-                debug.append(None)
-        else:
-            obs = Observation(t, state, scan, contact, known, goal, path, path_version, dt)
-            t0 = time.perf_counter()
-            cmd = ctrl.step(obs)
-            compute.append((time.perf_counter() - t0) * 1e3)
-            if record:
-                debug.append(ctrl.last_debug)
-            if cmd.flag == "unreachable":
-                log("unreachable", cmd.note)
-                reason = "goal unreachable"
-                break
-            if cmd.flag == "blocked" and gp is not None and t - last_ctrl_replan >= _REPLAN_PAUSE:
-                want_replan = "controller: " + (cmd.note or "blocked")
-                last_ctrl_replan = t
-            if cmd.flag == "stuck":
-                log("stuck", cmd.note)
-                reason = "stuck"
-                break
-        # ---- move
-        applied = apply_limits(robot, state, cmd, dt)
-        heading, speed, turn = motion(robot, state, applied)
-        hit_at = world.first_contact(state.x, state.y, heading, speed, turn, dt, robot.radius, t)
-        if hit_at is not None:
-            if not in_contact:
-                collisions += 1
-                log("collision", f"with a {hit_at.kind} obstacle", where=list(hit_at.where))
-            in_contact = True
-            new = integrate(robot, state, applied, hit_at.t)
-            length += speed * hit_at.t
-            state = State(new.x, new.y, new.theta)
-            if scen.sim.on_collision == "stop":
-                t += hit_at.t
-                steps += 1
-                c = clearance_now()
-                min_clear = min(min_clear, c)
-                traj.append((t, state.x, state.y, state.theta, 0.0, 0.0, 0.0, 0.0, c))
-                reason = "collision"
-                break
-        else:
-            in_contact = False
-            state = integrate(robot, state, applied, dt)
-            length += speed * dt
-        t = round(t + dt, 9)
-        steps += 1
-        if progress is not None:
-            progress(t, scen.sim.time_limit)
-        # ---- progress
-        m = progress_metric()
-        if m < best_progress - scen.sim.stuck_distance:
-            best_progress, best_at = m, t
-        elif t - best_at >= scen.sim.stuck_time:
-            stuck_events += 1
-            log("stuck", f"less than {scen.sim.stuck_distance:g} m of progress in "
-                f"{scen.sim.stuck_time:g} s")
-            if gp is None or stuck_events >= _MAX_STUCK:
-                reason = "stuck"
-                c = clearance_now()
-                traj.append((t, state.x, state.y, state.theta, state.v, state.omega, state.vx,
-                             state.vy, c))
-                min_clear = min(min_clear, c)
-                break
-            want_replan = "stuck"
-            best_progress, best_at = m, t
-
-    return SimRun(
-        scenario=scen.name, controller=scen.controller,
-        planner=scen.planner.name or "none", seed=int(seed),
-        success=reason == "goal reached", reason=reason, collisions=collisions,
-        time_s=t, path_length_m=length, min_clearance_m=min_clear,
-        replans=max(len(plans) - 1, 0), steps=steps, moving_obstacles=len(world.moving),
-        compute_ms=compute, radius=robot.radius, goal=goal,
-        trajectory=np.array(traj, dtype=np.float64), plans=plans, scans=scans, events=events,
-        known_changes=changes, known_final=known.grid, debug=debug,
-        controller_report=ctrl.report(), world=world, holonomic=robot.holonomic)
+    nav = Navigation(scen, seed=seed, record=record, scan_every=scan_every, progress=progress)
+    while not nav.step():
+        pass
+    return nav.result()

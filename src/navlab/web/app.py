@@ -29,6 +29,7 @@ from pydantic import BaseModel, ConfigDict, Field
 from navlab.core.errors import NavlabError
 from navlab.web import service
 from navlab.web.service import FieldError, Limits
+from navlab.web.sessions import SimSessions
 
 __all__ = ["create_app"]
 
@@ -76,6 +77,46 @@ class CompareRequest(SearchOptions):
     start: Cell
     goal: Cell
     algorithms: list[str] | None = None
+
+
+class SimulateRequest(_Strict):
+    """``POST /api/simulate``: a robot on the drawn map (cells; metres where named ``_m``)."""
+
+    grid: Annotated[list[str], Field(min_length=1)]
+    start: Cell
+    goal: Cell
+    hidden: Annotated[list[Cell], Field(max_length=512 * 512)] = []
+    resolution: Annotated[float, Field(gt=0.0, le=10.0)] = 0.1
+    radius: Annotated[float, Field(ge=0.0, le=10.0)] | None = None
+    kind: Literal["diff-drive", "holonomic"] = "diff-drive"
+    max_speed: Annotated[float, Field(gt=0.0, le=20.0)] | None = None
+    max_omega: Annotated[float, Field(gt=0.0, le=50.0)] | None = None
+    heading_deg: float | None = None
+    controller: str = "dwa"
+    controller_params: dict[str, Any] = {}
+    planner: str = "astar"
+    replanner: Literal["scratch", "dstar-lite", "lpastar"] = "scratch"
+    objective: Literal["shortest", "balanced", "safest"] = "shortest"
+    margin: Annotated[float, Field(ge=0.0, le=10.0)] | None = None
+    beams: Annotated[int, Field(ge=1, le=2048)] = 180
+    max_range: Annotated[float, Field(gt=0.0, le=1000.0)] = 4.0
+    noise_std: Annotated[float, Field(ge=0.0, le=10.0)] = 0.01
+    time_limit: Annotated[float, Field(gt=0.0, le=3600.0)] = 120.0
+    seed: Annotated[int, Field(ge=0)] = 0
+
+
+class CellChange(_Strict):
+    """One cell of the truth changed while the robot drives."""
+
+    cell: Cell
+    blocked: bool = True
+
+
+class StepRequest(_Strict):
+    """``POST /api/simulate/{id}/step``."""
+
+    steps: Annotated[int, Field(ge=1)] = 1
+    changes: Annotated[list[CellChange], Field(max_length=512 * 512)] = []
 
 
 def _static_dir() -> str:
@@ -152,6 +193,26 @@ def create_app(limits: Limits | None = None, *, workers: int | None = None) -> A
     async def post_upload(file: Annotated[UploadFile, File()]) -> dict[str, Any]:
         data = await file.read(lim.max_body_bytes + 1)
         return await run(service.parse_upload, file.filename or "upload", data, lim)
+
+    sessions = SimSessions(lim)
+    app.state.sessions = sessions
+
+    @app.get("/api/controllers", summary="The local controllers (the simulator's)")
+    async def get_controllers() -> list[dict[str, Any]]:
+        return await run(service.controllers)
+
+    @app.post("/api/simulate", summary="Start a simulator session on a drawn map")
+    async def post_simulate(req: SimulateRequest) -> dict[str, Any]:
+        return await run(sessions.create, req.model_dump())
+
+    @app.post("/api/simulate/{session}/step",
+              summary="Change cells of the truth, then advance some control periods")
+    async def post_step(session: str, req: StepRequest) -> dict[str, Any]:
+        return await run(sessions.step, session, req.model_dump())
+
+    @app.delete("/api/simulate/{session}", summary="End a simulator session")
+    async def delete_session(session: str) -> dict[str, Any]:
+        return sessions.delete(session)
 
     @app.get("/api/limits", summary="What one request may ask for")
     async def get_limits() -> dict[str, Any]:

@@ -24,6 +24,7 @@ __all__ = [
     "Limits",
     "builtin_maps",
     "compare_request",
+    "controllers",
     "grid_from_rows",
     "grid_to_rows",
     "load_builtin",
@@ -63,6 +64,8 @@ class Limits:
         Simulations kept at once (the oldest idle one goes first).
     max_sim_steps : int
         Control steps per simulation request.
+    session_idle_s : float
+        Seconds after which an unused simulation is dropped.
     """
 
     max_side: int = 512
@@ -73,6 +76,7 @@ class Limits:
     max_compare: int = 24
     max_sessions: int = 16
     max_sim_steps: int = 100
+    session_idle_s: float = 600.0
 
 
 # ------------------------------------------------------------------ grids
@@ -272,19 +276,34 @@ def planners() -> list[dict[str, Any]]:
             for s in registry.specs()]
 
 
+def controllers() -> list[dict[str, Any]]:
+    """``GET /api/controllers``: the local controllers, their parameters and defaults."""
+    from navlab.local import registry
+
+    out = []
+    for name in registry.names():
+        cls = registry.get(name)
+        out.append({"name": name, "summary": cls.summary,
+                    "params": {k: (v if isinstance(v, (int, float, str, bool)) or v is None
+                                   else str(v)) for k, v in dict(cls.defaults).items()},
+                    "choices": {k: list(v) for k, v in dict(cls.choices).items()}})
+    return out
+
+
 # ------------------------------------------------------------------ maps
 def builtin_maps() -> list[dict[str, Any]]:
     """``GET /api/maps``: the built-in maps (name, title, size)."""
+    from navlab.sim.scenario import builtin_names
+
     out = []
-    for name in _BUILTIN:
+    for name in (*_BUILTIN, *builtin_names()):
         m = load_builtin(name)
         out.append({"name": name, "title": m["title"], "width": m["width"],
                     "height": m["height"]})
     return out
 
 
-_BUILTIN = ("study-1", "study-2", "arena", "room", "corridor-box", "u-trap", "crossing",
-            "closed-door")
+_BUILTIN = ("study-1", "study-2", "arena", "room")  # and the simulator's scenarios
 
 
 def load_builtin(name: str) -> dict[str, Any]:
@@ -328,7 +347,7 @@ def load_builtin(name: str) -> dict[str, Any]:
                 "radius": sim.robot.radius,
                 "truth": grid_to_rows(world.true.occupancy)}
     raise FieldError("name", f"unknown built-in map {name!r}; choose one of "
-                     f"{', '.join(_BUILTIN)}", status=404)
+                     f"{', '.join((*_BUILTIN, *builtin_names()))}", status=404)
 
 
 def parse_upload(filename: str, data: bytes, limits: Limits) -> dict[str, Any]:

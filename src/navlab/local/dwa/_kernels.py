@@ -259,24 +259,24 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
 def boundary_points(blocked: Any, ci: int, cj: int, half: int) -> Any:  # pragma: no cover
     """Points on the faces of blocked cells that border free space, in a square window.
 
-    For every face of a blocked cell whose neighbour across it is free (beyond the map
-    edge counts as blocked), its two corners and its midpoint, in continuous cell
-    coordinates (a corner shared by two faces in line once; a corner of two faces at
-    an angle may appear twice). Points half a cell apart stand in for the squares:
-    a disc of radius ``r`` kept off them overlaps a face by at most
-    ``r - sqrt(r^2 - 1/16)`` cells.
+    For every face of a blocked cell whose neighbour across it is free, its two corners
+    and its midpoint, in continuous cell coordinates (a corner shared by two faces in
+    line once; a corner of two faces at an angle may appear twice). The map edge is a
+    wall: the cells just beyond it count as blocked, so a free cell on the border has
+    its outer face too. Points half a cell apart stand in for the squares: a disc of
+    radius ``r`` kept off them overlaps a face by at most ``r - sqrt(r^2 - 1/16)`` cells.
     """
     h, w = blocked.shape
-    i0 = max(ci - half, 0)
-    i1 = min(ci + half, w - 1)
-    j0 = max(cj - half, 0)
-    j1 = min(cj + half, h - 1)
+    i0 = max(ci - half, -1)
+    i1 = min(ci + half, w)
+    j0 = max(cj - half, -1)
+    j1 = min(cj + half, h)
     cap = 12 * max(i1 - i0 + 1, 0) * max(j1 - j0 + 1, 0)
     out = np.empty((cap, 2), dtype=np.float64)
     n = 0
     for j in range(j0, j1 + 1):
         for i in range(i0, i1 + 1):
-            if not blocked[j, i]:
+            if 0 <= i < w and 0 <= j < h and not blocked[j, i]:
                 continue
             for di, dj in ((1, 0), (-1, 0), (0, 1), (0, -1)):
                 ni = i + di
@@ -297,10 +297,11 @@ def boundary_points(blocked: Any, ci: int, cj: int, half: int) -> Any:  # pragma
                 n += 2
                 ai = i + abs(dj)
                 aj = j + abs(di)
-                same = (0 <= ai < w and 0 <= aj < h and blocked[aj, ai]
-                        and 0 <= ai + di < w and 0 <= aj + dj < h
-                        and not blocked[aj + dj, ai + di])
-                if not same:
+                bi = ai + di
+                bj = aj + dj
+                a_blocked = not (0 <= ai < w and 0 <= aj < h) or blocked[aj, ai]
+                b_free = 0 <= bi < w and 0 <= bj < h and not blocked[bj, bi]
+                if not (a_blocked and b_free and ai <= i1 and aj <= j1):
                     out[n, 0] = fx + tx
                     out[n, 1] = fy + ty
                     n += 1

@@ -84,6 +84,33 @@ def preferred_speed(max_speed: float, goal_distance: float, max_accel: float) ->
     return min(max_speed, math.sqrt(2.0 * max_accel * max(goal_distance, 0.0)))
 
 
+def turning_speed(x: float, y: float, theta: float, tx: float, ty: float,
+                  max_omega: float) -> float:
+    """The fastest speed at which a unicycle can still turn onto an arc through the target.
+
+    The arc from the pose through ``(tx, ty)`` has radius ``d / (2 sin|e|)`` (``d`` the
+    distance, ``e`` the bearing error); at most ``max_omega`` of turn, the speed is at
+    most ``max_omega`` times that radius. A target abeam or behind (``|e| >= pi/2``)
+    asks for a stop and a turn first. Without it the robot can circle a target that
+    lies inside its turning circle for ever: at full speed the window's heading
+    critic barely changes between the turns it allows (the velocity critic then picks
+    the fastest, which keeps the circle).
+
+    Examples
+    --------
+    >>> turning_speed(0, 0, 0, 1, 0, 1.0) == math.inf, turning_speed(0, 0, 0, -1, 0, 1.0)
+    (True, 0.0)
+    >>> round(turning_speed(0, 0, 0, 1, 1, 1.0), 3)   # 45 degrees off, 1.41 m: r = 1 m
+    1.0
+    """
+    d = math.hypot(tx - x, ty - y)
+    e = abs((math.atan2(ty - y, tx - x) - theta + math.pi) % (2.0 * math.pi) - math.pi)
+    if e >= 0.5 * math.pi:
+        return 0.0
+    s = math.sin(e)
+    return math.inf if s < 1e-12 else max_omega * d / (2.0 * s)
+
+
 @njit(**_C)
 def velocity(speed: float, max_speed: float, want: float) -> float:  # pragma: no cover
     """Speed as a share of ``max_speed``; near the goal, closeness to the speed that stops there.

@@ -165,6 +165,9 @@ class DWA(Controller):
             names = ("heading", "clearance", "velocity", "goal")
             tx, ty = self.target(obs)
             nf_end, descent, nf0, kind = empty, empty, 0.0, 0
+            if not robot.holonomic:
+                want = min(want, critics.turning_speed(st.x, st.y, st.theta, tx, ty,
+                                                       robot.max_omega))
         else:
             names = ("vel", "nf", "dnf", "goal")
             assert self._nf is not None

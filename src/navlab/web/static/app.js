@@ -11,6 +11,8 @@ const state = {
   lastCompare: null,
   anim: null,
   drive: null,
+  lastDrive: null,
+  truth: null,
   planners: [],
   busy: false,
 };
@@ -239,27 +241,35 @@ async function compare() {
 async function startDrive() {
   stopAnimation();
   stopDrive();
+  const g = state.grid;
+  // cells of the loaded world's truth that its map lacks: obstacles the robot must find
+  const hidden = [];
+  if (state.truth) state.truth.forEach((row, y) => { for (let x = 0; x < row.length && x < g.width; x++) if (row[x] === "#" && !g.blocked(x, y)) hidden.push([x, y]); });
   const body = {
-    grid: state.grid.rows(), start: state.grid.start, goal: state.grid.goal,
-    resolution: Number($("resolution").value), radius: Math.max(Number($("radius").value), 0),
-    controller: $("controller").value, planner: $("drive-planner").value,
+    grid: g.rows(), start: g.start, goal: g.goal, hidden,
+    resolution: Number($("resolution").value) || 0.1, controller: $("controller").value,
+    planner: $("drive-planner").value, seed: 0,
   };
+  const r = Number($("radius").value);
+  if (r > 0) body.radius = r;
   let s;
   try { s = await api("/api/simulate", body); } catch (e) { say(e.message, true); return; }
-  state.drive = { id: s.session, pending: [], timer: null, frames: s.frames, radius: s.radius_cells };
-  state.layers = {};
-  showFrame(s.frames[s.frames.length - 1], s);
-  $("drive-status").textContent = "driving ...";
+  state.drive = { id: s.session, pending: [], timer: null, radius: s.radius_cells, trail: [], known: new Map(), plan: null, done: false, last: s };
+  state.layers = { truth: state.truth };
+  showFrame(s);
+  $("drive-status").textContent = `driving: ${s.controller} + ${s.planner}, radius ${fmt(s.radius, 3)} m`;
   const loop = async () => {
     const d = state.drive;
     if (!d) return;
     const changes = d.pending.splice(0);
     let r;
     try { r = await api(`/api/simulate/${d.id}/step`, { steps: 3, changes }); } catch (e) { say(e.message, true); stopDrive(); return; }
-    if (!state.drive) return;
-    showFrame(r.frames[r.frames.length - 1], r);
+    if (state.drive !== d) return;
+    showFrame(r);
     if (r.done) {
       $("drive-status").textContent = `${r.reason} after ${fmt(r.time_s, 1)} s, ${fmt(r.path_length_m, 2)} m, ${r.replans} re-plans, ${r.collisions} collisions`;
+      d.done = true;
+      state.lastDrive = { ...r, trail: d.trail };
       state.drive = null;
       return;
     }
@@ -268,13 +278,21 @@ async function startDrive() {
   loop();
 }
 
-function showFrame(f, s) {
-  if (!f) return;
-  state.layers.robot = { x: f.x, y: f.y, theta: f.theta, radius: s.radius_cells };
-  state.layers.plan = s.plan || state.layers.plan;
+function showFrame(s) {
+  const d = state.drive;
+  if (!d) return;
+  for (const f of s.frames) d.trail.push([f.x, f.y]);
+  for (const [x, y, b] of s.known_changes || []) d.known.set(y * state.grid.width + x, b);
+  if ("plan" in s) d.plan = s.plan;
+  const f = s.frames[s.frames.length - 1];
+  state.layers.robot = f ? { x: f.x, y: f.y, theta: f.theta, radius: d.radius } : state.layers.robot;
+  state.layers.plan = d.plan;
+  state.layers.trail = d.trail;
+  state.layers.known = d.known;
   state.layers.scan = s.scan || null;
-  state.layers.truth = null;
-  $("progress").textContent = `t = ${fmt(f.t, 1)} s, v = ${fmt(f.v, 2)} m/s`;
+  d.last = s;
+  if (f) $("progress").textContent = `t = ${fmt(f.t, 1)} s, v = ${fmt(f.v, 2)} m/s`;
+  for (const e of s.events || []) if (e.kind !== "replan") say(`t = ${fmt(e.t, 1)} s: ${e.kind}${e.note ? ": " + e.note : ""}`, e.kind === "collision");
   redraw();
 }
 
@@ -289,13 +307,15 @@ function stopDrive() {
 
 // ------------------------------------------------------------------ maps
 async function loadMap(name) {
-  if (!name) { setGrid(new Grid(Number($("new-w").value), Number($("new-h").value))); return; }
+  if (!name) { state.truth = null; setGrid(new Grid(Number($("new-w").value), Number($("new-h").value))); return; }
   let m;
   try { m = await api(`/api/maps/${encodeURIComponent(name)}`); } catch (e) { say(e.message, true); return; }
   const g = Grid.fromRows(m.grid);
   if (m.start) g.start = m.start;
   if (m.goal) g.goal = m.goal;
   setGrid(g);
+  state.truth = m.truth || null;
+  if (state.truth) { state.layers.truth = state.truth; redraw(); }
   if (m.resolution) $("resolution").value = m.resolution;
   if (m.radius) $("radius").value = m.radius;
   if (m.model) {
@@ -335,7 +355,7 @@ async function init() {
   $("new-map").addEventListener("click", () => { $("map-select").value = ""; loadMap(""); });
   $("clear").addEventListener("click", () => { state.grid.cells.fill(0); state.layers = {}; redraw(); });
   $("map-select").addEventListener("change", e => loadMap(e.target.value));
-  $("upload").addEventListener("change", e => e.target.files[0] && upload(e.target.files[0]));
+  $("upload").addEventListener("change", e => { state.truth = null; if (e.target.files[0]) upload(e.target.files[0]); });
   $("drive-start").addEventListener("click", startDrive);
   $("drive-stop").addEventListener("click", stopDrive);
   setGrid(state.grid);
@@ -350,6 +370,23 @@ async function init() {
       const l = document.createElement("label");
       l.innerHTML = `<input type="checkbox" value="${p.name}"${["bfs", "dijkstra", "greedy", "astar", "jps", "theta-star"].includes(p.name) ? " checked" : ""}> ${p.name}`;
       list.appendChild(l);
+    }
+    const dp = $("drive-planner");
+    dp.innerHTML = "";
+    for (const name of [...state.planners.map(p => p.name), "none"]) {
+      const o = document.createElement("option");
+      o.value = o.textContent = name;
+      if (name === "astar") o.selected = true;
+      dp.appendChild(o);
+    }
+    const ctrls = await api("/api/controllers");
+    const cs = $("controller");
+    cs.innerHTML = "";
+    for (const c of ctrls) {
+      const o = document.createElement("option");
+      o.value = o.textContent = c.name;
+      o.title = c.summary;
+      cs.appendChild(o);
     }
     const maps = await api("/api/maps");
     for (const m of maps) {

@@ -5,7 +5,7 @@ export const COLORS = {
   free: "#f7f7f7", wall: "#262626", truth: "#b03a2e", closed: "#6baed6",
   closedLate: "#08519c", open: "#fdae6b", path: "#ff6a00", start: "#1a9e3a",
   goal: "#e41a1c", inflated: "#f2b8b8", grid: "#e2e2e2", robot: "#1f77b4",
-  scan: "#17becf", plan: "#ff7f0e",
+  scan: "#17becf", plan: "#ff7f0e", known: "#8e44ad", trail: "#1f77b4",
 };
 
 export class Grid {
@@ -86,7 +86,8 @@ export class Painter {
             Math.floor((event.clientY - r.top) * sy / this.size)];
   }
 
-  // layers: {cspace, closed (Map cell -> rank), open (Set), path, truth, robot, plan, scan}
+  // layers: {cspace, closed (Map cell -> rank), open (Set), path, truth, robot, plan, scan,
+  //          known (Map cell -> 1/0: what the robot's map learned), trail}
   draw(grid, layers = {}) {
     const { ctx, size } = this;
     ctx.fillStyle = COLORS.free;
@@ -107,6 +108,13 @@ export class Painter {
     if (layers.truth) {
       layers.truth.forEach((row, y) => { for (let x = 0; x < row.length; x++) if (row[x] === "#" && !grid.cells[y * grid.width + x]) fill(x, y, COLORS.truth); });
     }
+    if (layers.known) {
+      for (const [key, b] of layers.known) {
+        if (!b) continue;
+        const x = key % grid.width, y = (key - x) / grid.width;
+        ctx.globalAlpha = 0.55; fill(x, y, COLORS.known); ctx.globalAlpha = 1;
+      }
+    }
     if (size >= 8) {
       ctx.strokeStyle = COLORS.grid; ctx.lineWidth = 1; ctx.beginPath();
       for (let x = 0; x <= grid.width; x++) { ctx.moveTo(x * size + 0.5, 0); ctx.lineTo(x * size + 0.5, grid.height * size); }
@@ -115,6 +123,7 @@ export class Painter {
     }
     if (layers.plan) this.polyline(layers.plan, COLORS.plan, Math.max(1.5, size / 5), [size / 2, size / 3]);
     if (layers.path) this.polyline(layers.path, COLORS.path, Math.max(2, size / 3));
+    if (layers.trail) this.polyline(layers.trail, COLORS.trail, Math.max(1, size / 6));
     if (layers.scan) {
       ctx.fillStyle = COLORS.scan;
       for (const [x, y] of layers.scan) ctx.fillRect((x + 0.5) * size - 1.5, (y + 0.5) * size - 1.5, 3, 3);
