@@ -180,3 +180,26 @@ def test_known_map_clears_what_it_sees_through():
     km2 = KnownMap(g2)
     km2.integrate(sc.scan(World(g2, remove=[]), 0.5, 0.5, 0.0, 0.0, np.random.default_rng(0)))
     assert km2.occupancy[5, 9]
+
+
+def test_noisy_scans_put_no_phantom_cells_before_mapped_walls_but_mark_new_ones():
+    """A room whose walls are on the map, and a box that is not. 2,000 noisy scans
+    (range noise 0.01 m, so about three in a thousand returns fall short by more than
+    3 sigma): the free cells in front of the mapped walls stay free, and the box is
+    learned, nowhere but on or next to it."""
+    occ = np.zeros((30, 40), bool)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = True
+    known = GridMap.from_occupancy(occ, resolution=0.1)
+    truth = occ.copy()
+    truth[12:18, 25:28] = True  # the box the map lacks
+    world = World(known.replace(occupancy=truth))
+    km = KnownMap(known, depth=3 * 0.01 + 1e-6)
+    scanner = RangeScanner(beams=360, max_range=6.0, noise_std=0.01)
+    rng = np.random.default_rng(7)
+    for _ in range(2000):
+        x, y = rng.uniform(0.4, 2.2), rng.uniform(0.4, 2.6)
+        km.integrate(scanner.scan(world, x, y, rng.uniform(-math.pi, math.pi), 0.0, rng))
+    learned = np.argwhere(km.observed)
+    assert len(learned) >= 10                 # the box's faces seen from the robot's side
+    for r, c in learned:                      # on the box or a cell next to it
+        assert 11 <= r <= 18 and 24 <= c <= 28, (r, c)

@@ -36,7 +36,7 @@ def _update(static: Any, observed: Any, clear_static: bool, seg: Any, hit: Any,
 
     A beam with a hit (``hit[k, 0] >= 0``) runs to ``2 depth`` beyond its return. Its
     return is *explained* when a cell it crosses beyond the fraction ``explain_from``
-    (``2 depth`` short of the return) was already an obstacle of ``known`` (the map
+    (``2 depth`` short of the return) is an obstacle of ``known`` (the given map's,
     before this scan) or lies off the map: then it marks nothing.
     """
     h, w = static.shape
@@ -79,9 +79,11 @@ class KnownMap:
         return that is short by less than that still marks the obstacle's cell, not the
         free cell in front of it (which a noisy scan would otherwise fill, narrowing
         every corridor), and a long one does not clear it. A return *explained* by
-        the map (a known obstacle, or the map edge, within ``2 depth`` of it along the
-        beam) marks nothing: the rare return short by more than ``3 s`` in front of
-        a known wall does not put a phantom cell before it. (A return on
+        the given map (an obstacle of the static layer, or the map edge, within
+        ``2 depth`` of it along the beam) marks nothing: the rare return short by more
+        than ``3 s`` in front of a mapped wall does not put a phantom cell before it.
+        (Observed obstacles explain nothing: a beam grazing a new obstacle's curve
+        crosses the cells already marked on it, and must still mark its own.) (A return on
         a new obstacle near a corner can still mark the neighbouring cell: the price
         of noise.)
 
@@ -133,7 +135,7 @@ class KnownMap:
         d = self.depth
         # a beam with a return runs to 2 depth beyond it; the cell depth beyond it is the
         # one marked; clearing stops depth short of it; the return is explained by a known
-        # obstacle within [r - 2 depth, r + 2 depth]
+        # obstacle of the given map within [r - 2 depth, r + 2 depth]
         end = np.where(hit, scan.ranges + 2.0 * d, scan.max_range)
         reach = np.where(hit, np.maximum(scan.ranges - d, 0.0), scan.max_range)
         ox, oy = scan.origin
@@ -162,7 +164,7 @@ class KnownMap:
         before = self.static | self.observed
         _update(self.static, self.observed, self.clear_static, np.ascontiguousarray(seg),
                 np.ascontiguousarray(cells_hit), np.ascontiguousarray(frac),
-                np.ascontiguousarray(explain), before, self._buf, tin, tout)
+                np.ascontiguousarray(explain), self.static.copy(), self._buf, tin, tout)
         after = self.static | self.observed
         rows_c, cols_c = np.nonzero(before != after)
         if len(rows_c):

@@ -91,10 +91,10 @@ def turning_speed(x: float, y: float, theta: float, tx: float, ty: float,
     The arc from the pose through ``(tx, ty)`` has radius ``d / (2 sin|e|)`` (``d`` the
     distance, ``e`` the bearing error); at most ``max_omega`` of turn, the speed is at
     most ``max_omega`` times that radius. A target abeam or behind (``|e| >= pi/2``)
-    asks for a stop and a turn first. Without it the robot can circle a target that
-    lies inside its turning circle for ever: at full speed the window's heading
-    critic barely changes between the turns it allows (the velocity critic then picks
-    the fastest, which keeps the circle).
+    asks for a stop and a turn first. The DWA applies it to the carrot of a global
+    path: without it a robot that overshoots a corner can circle the carrot for ever
+    (at full speed the window's heading critic barely changes between the turns it
+    allows, and the velocity critic then picks the fastest, which keeps the circle).
 
     Examples
     --------

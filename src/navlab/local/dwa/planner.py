@@ -165,7 +165,9 @@ class DWA(Controller):
             names = ("heading", "clearance", "velocity", "goal")
             tx, ty = self.target(obs)
             nf_end, descent, nf0, kind = empty, empty, 0.0, 0
-            if not robot.holonomic:
+            if not robot.holonomic and obs.path is not None:
+                # a carrot on the global path beside or behind: slow down and turn onto
+                # it (alone, heading for a far goal round an obstacle, it keeps going)
                 want = min(want, critics.turning_speed(st.x, st.y, st.theta, tx, ty,
                                                        robot.max_omega))
         else:
