@@ -48,7 +48,11 @@ def names() -> list[str]:
     ['dwa', 'pure-pursuit']
     """
     _load()
-    return list(_REGISTRY)
+    # the built-in modules' order, whichever was imported first; then any others
+    rank = {m: i for i, m in enumerate(_BUILTIN)}
+    order = list(_REGISTRY)
+    return sorted(order, key=lambda n: (rank.get(_REGISTRY[n].__module__, len(rank)),
+                                        order.index(n)))
 
 
 def get(name: str) -> type[Controller]:
