@@ -75,6 +75,34 @@ def time_controller(name: str, scen: object, obs: Observation, repeat: int) -> t
     return statistics.median(ts), min(ts)
 
 
+def dwa_parts(scen: object, obs: Observation, repeat: int) -> dict[str, float]:
+    """Median ms of the DWA step's compiled parts on the same inputs as its step."""
+    from navlab.local.dwa import _kernels
+    from navlab.local.dwa.window import candidates
+
+    ctrl = registry.make("dwa", scen.robot, scen.controller_params)
+    ctrl.reset(scen.goal, obs.state)
+    ctrl.step(obs)
+    p, st, robot = ctrl.params, obs.state, scen.robot
+    cands = candidates(robot, st, obs.dt, p["v_samples"], p["w_samples"])
+    ox, oy = ctrl.obstacles(obs)
+    args = (cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
+            ctrl.clearance_radius, p["clearance_cap"], ctrl.goal[0], ctrl.goal[1],
+            p["goal_tolerance"])
+    out = {}
+    for name, fn in (("candidates", lambda: candidates(robot, st, obs.dt, p["v_samples"],
+                                                       p["w_samples"])),
+                     ("obstacles", lambda: ctrl.obstacles(obs)),
+                     ("curve kernel", lambda: _kernels.evaluate(*args))):
+        ts = []
+        for _ in range(repeat):
+            t0 = time.perf_counter()
+            fn()
+            ts.append((time.perf_counter() - t0) * 1e3)
+        out[name] = statistics.median(ts)
+    return out
+
+
 def dwa_candidates(scen: object, obs: Observation) -> int:
     ctrl = registry.make("dwa", scen.robot)
     ctrl.reset(scen.goal, obs.state)
@@ -153,10 +181,15 @@ def main() -> None:
         med, lo = time_controller(name, scen, obs, args.repeat)
         rows[name] = {"median_ms": med, "min_ms": lo}
         print(f"{name:<16} {med:10.3f} {lo:8.3f}")
+    parts = dwa_parts(scen, obs, args.repeat)
+    print("DWA step, of which (medians, ms): " + ", ".join(
+        f"{k} {v:.3f}" for k, v in parts.items())
+        + "; the rest (scoring, target, Python) "
+        + f"{rows['dwa']['median_ms'] - sum(parts.values()):.3f}")
     n = dwa_candidates(scen, obs)
     print(f"\nDWA window: navlab {n} velocities (20 x 40 and the braking command), 3 s horizon")
     peer = peer_dwa(scen, obs, args.peer_repeat)
-    out = {"controllers": rows, "navlab_dwa_candidates": n}
+    out = {"controllers": rows, "navlab_dwa_candidates": n, "dwa_parts_ms": parts}
     if peer is not None:
         pmed, plo, pn = peer
         ratio = pmed / rows["dwa"]["median_ms"]

@@ -22,10 +22,12 @@ __all__ = [
     "fmt",
     "load_map_argument",
     "map_dict",
+    "move_options",
     "parse_cell",
     "print_result",
     "status_code",
     "view_option",
+    "with_move_options",
 ]
 
 #: the views of :data:`navlab.viz.view.VIEWS`, named here so that the command line does
@@ -40,6 +42,29 @@ def view_option() -> Any:
         help="What the picture frames: the known region of the map (free and occupied "
         "cells; all of a map without unknown cells) with the start, goal and path, the "
         "path alone, or the whole map; always with a margin.")
+
+
+def move_options() -> list[Any]:
+    """The move model's options, as every command that searches a grid takes them.
+
+    ``--connectivity``, ``--diagonal-cost``, ``--corner-cutting`` (decorators, in order).
+    """
+    return [
+        click.option("--connectivity", type=int, default=8, show_default=True,
+                     help="4 or 8 neighbours."),
+        click.option("--diagonal-cost", type=float, default=math.sqrt(2.0),
+                     help="Cost of a diagonal step (default sqrt 2; 1 = textbook grids)."),
+        click.option("--corner-cutting/--no-corner-cutting", default=False,
+                     help="Allow diagonal moves past obstacle corners (default: no, "
+                     "the MovingAI rule)."),
+    ]
+
+
+def with_move_options(f: Any) -> Any:
+    """Decorate a command with :func:`move_options`."""
+    for opt in reversed(move_options()):
+        f = opt(f)
+    return f
 
 
 def parse_cell(text: str, flag: str) -> tuple[int, int]:

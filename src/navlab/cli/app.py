@@ -8,7 +8,6 @@ its budget, 130 interrupted. See :mod:`navlab.core.errors`.
 from __future__ import annotations
 
 import json
-import math
 import sys
 from pathlib import Path
 from typing import Any
@@ -20,6 +19,7 @@ from navlab.cli._options import (
     echo,
     load_map_argument,
     map_dict,
+    move_options,
     parse_cell,
     print_result,
     status_code,
@@ -88,13 +88,7 @@ def search_options(f: Any) -> Any:
         click.option("--tie-break", type=click.Choice(["auto", "lifo", "depth", "none"]),
                      default=None, help="A*: among equal f, newest first ('lifo'), larger "
                      "g first ('depth'), heap order ('none'); auto = lifo."),
-        click.option("--connectivity", type=int, default=8, show_default=True,
-                     help="4 or 8 neighbours."),
-        click.option("--diagonal-cost", type=float, default=math.sqrt(2.0),
-                     help="Cost of a diagonal step (default sqrt 2; 1 = textbook grids)."),
-        click.option("--corner-cutting/--no-corner-cutting", default=False,
-                     help="Allow diagonal moves past obstacle corners (default: no, "
-                     "the MovingAI rule)."),
+        *move_options(),
         click.option("--json", "json_out", is_flag=True,
                      help="Print JSON on stdout instead of text."),
         click.option("--plot", type=click.Path(path_type=Path), default=None,

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import click
 
-from navlab.cli._options import view_option
+from navlab.cli._options import view_option, with_move_options
 from navlab.core.errors import EXIT_BUDGET, EXIT_NO_PATH, EXIT_OK, InvalidOption
 
 __all__ = ["policy"]
@@ -38,11 +38,7 @@ __all__ = ["policy"]
               help="With --start: also run A* open loop, A* re-planned and the policy "
                    "this many times in the slipping world (seeded Monte Carlo).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Monte Carlo seed.")
-@click.option("--connectivity", type=int, default=8, show_default=True, help="4 or 8 neighbours.")
-@click.option("--diagonal-cost", type=float, default=math.sqrt(2.0),
-              help="Cost of a diagonal step (default sqrt 2).")
-@click.option("--corner-cutting/--no-corner-cutting", default=False,
-              help="Allow diagonal moves past obstacle corners (default: no).")
+@with_move_options
 @click.option("--json", "json_out", is_flag=True, help="Print JSON on stdout.")
 @click.option("--plot", type=click.Path(path_type=Path), default=None, metavar="FILE.png",
               help="Write values, policy arrows (and executions with --episodes).")

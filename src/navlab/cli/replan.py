@@ -16,7 +16,7 @@ from typing import Any
 
 import click
 
-from navlab.cli._options import view_option
+from navlab.cli._options import view_option, with_move_options
 from navlab.core.errors import EXIT_NO_PATH, EXIT_OK
 
 __all__ = ["replan"]
@@ -36,11 +36,7 @@ def _fmt(v: float, digits: int = 3) -> str:
                    '"freed": [[x, y], ...]}.')
 @click.option("--algorithm", "-a", type=click.Choice(["dstar-lite", "lpastar"]),
               default="dstar-lite", show_default=True, help="The re-planner.")
-@click.option("--connectivity", type=int, default=8, show_default=True, help="4 or 8 neighbours.")
-@click.option("--diagonal-cost", type=float, default=math.sqrt(2.0),
-              help="Cost of a diagonal step (default sqrt 2).")
-@click.option("--corner-cutting/--no-corner-cutting", default=False,
-              help="Allow diagonal moves past obstacle corners (default: no).")
+@with_move_options
 @click.option("--json", "json_out", is_flag=True, help="Print JSON on stdout.")
 @click.option("--gif", type=click.Path(path_type=Path), default=None, metavar="FILE.gif",
               help="Write an animation: one frame per step.")

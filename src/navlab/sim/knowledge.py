@@ -164,7 +164,9 @@ class KnownMap:
         before = self.static | self.observed
         _update(self.static, self.observed, self.clear_static, np.ascontiguousarray(seg),
                 np.ascontiguousarray(cells_hit), np.ascontiguousarray(frac),
-                np.ascontiguousarray(explain), self.static.copy(), self._buf, tin, tout)
+                np.ascontiguousarray(explain),
+                self.static.copy() if self.clear_static else self.static,  # as it was
+                self._buf, tin, tout)
         after = self.static | self.observed
         rows_c, cols_c = np.nonzero(before != after)
         if len(rows_c):

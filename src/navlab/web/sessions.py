@@ -30,6 +30,7 @@ import numpy as np
 import yaml
 
 from navlab.core.errors import NavlabError
+from navlab.geometry.sweep import _square_distance
 from navlab.web.service import FieldError, Limits, grid_from_rows
 
 __all__ = ["SimSessions", "scenario_from_request"]
@@ -202,8 +203,6 @@ class SimSessions:
         seed = int(req.get("seed") or 0)
         try:
             nav = Navigation(scen, seed=seed)
-        except FieldError:
-            raise
         except NavlabError as e:
             raise FieldError("body", str(e)) from None
         s = _Session(nav, scen.known.resolution, scen.known.height, scen.known.width)
@@ -255,8 +254,9 @@ class SimSessions:
             ignored: list[list[int]] = []
             changes = req.get("changes") or []
             add, clear = [], []
-            st = nav.state
             f = nav.world.frame
+            rx, ry = f.to_cell((nav.state.x, nav.state.y)).tolist()
+            r_cells = nav.scen.robot.radius / s.res
             for i, ch in enumerate(changes):
                 x, y = int(ch["cell"][0]), int(ch["cell"][1])
                 if not (0 <= x < s.width and 0 <= y < s.height):
@@ -264,11 +264,7 @@ class SimSessions:
                                      f"cell {x},{y} is outside the {s.width}x{s.height} grid")
                 if ch.get("blocked", True):
                     # a cell under the robot's disc would start it in a collision: skipped
-                    cx, cy = f.to_world((float(x), float(y)))
-                    half = 0.5 * s.res
-                    dx = max(abs(st.x - cx) - half, 0.0)
-                    dy = max(abs(st.y - cy) - half, 0.0)
-                    if math.hypot(dx, dy) < nav.scen.robot.radius:
+                    if _square_distance(rx, ry, x, y) < r_cells:
                         ignored.append([x, y])
                         continue
                     add.append((x, y))

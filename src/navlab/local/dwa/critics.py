@@ -30,6 +30,8 @@ from typing import Any
 
 from numba import njit
 
+from navlab.sim.robot import wrap_angle
+
 __all__ = [
     "clearance",
     "goal_reached",
@@ -104,7 +106,7 @@ def turning_speed(x: float, y: float, theta: float, tx: float, ty: float,
     1.0
     """
     d = math.hypot(tx - x, ty - y)
-    e = abs((math.atan2(ty - y, tx - x) - theta + math.pi) % (2.0 * math.pi) - math.pi)
+    e = abs(wrap_angle(math.atan2(ty - y, tx - x) - theta))
     if e >= 0.5 * math.pi:
         return 0.0
     s = math.sin(e)
