@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 import pickle
 import signal
+import time
 
 import numpy as np
 import pytest
@@ -177,9 +178,16 @@ def test_a_worker_killed_mid_run_costs_a_retry_not_a_row(reference, cluster, tmp
     def kill_once(done, total):
         # Right after the first batch arrives, kill a worker that has batches assigned.
         if done > 0 and not killed:
-            busy = {a: [k for k in keys if str(k).startswith("navlab-batch-")]
-                    for a, keys in cluster.processing().items()}
-            addr = max(busy, key=lambda a: len(busy[a]))
+            # the scheduler may hold the next batches in its queue for a moment before it
+            # hands them to the workers: wait (briefly) until one worker has some
+            deadline = time.monotonic() + 10.0
+            while True:
+                busy = {a: [k for k in keys if str(k).startswith("navlab-batch-")]
+                        for a, keys in cluster.processing().items()}
+                addr = max(busy, key=lambda a: len(busy[a]))
+                if busy[addr] or time.monotonic() > deadline:
+                    break
+                time.sleep(0.005)
             assert busy[addr], busy
             os.kill(pids[addr], signal.SIGKILL)
             killed.append((done, pids[addr], len(busy[addr])))
