@@ -127,6 +127,63 @@ def test_curve_distances_against_dense_sampling(seed):
             assert abs(got - want) < 1e-3 * max(1.0, cap), (v, w, got, want)
 
 
+def mp_contact(v, w, th, px, py, re, cap):
+    """The first contact along the curve, in 40-digit arithmetic (mpmath), or None
+    when a point is inside the clearance disc at the start.
+
+    The disc centre on the circle of radius rho about C is within re of P where
+    cos(a - phi) >= (rho^2 + d^2 - re^2) / (2 rho d): entered at a = phi - acos(...).
+    """
+    import mpmath as mp
+
+    with mp.workdps(40):
+        v, w, re, th = mp.mpf(v), mp.mpf(w), mp.mpf(re), mp.mpf(th)
+        c, s = mp.cos(th), mp.sin(th)
+        best = mp.inf
+        for x_, y_ in zip(px, py, strict=True):
+            qx = c * mp.mpf(x_) + s * mp.mpf(y_)
+            qy = -s * mp.mpf(x_) + c * mp.mpf(y_)
+            if qx * qx + qy * qy < re * re:
+                return None
+            rho = abs(v / w)
+            px_ = qx if v > 0 else -qx            # mirrored into a forward left turn
+            py_ = qy if v * w > 0 else -qy
+            vx, vy = px_, py_ - rho
+            d = mp.sqrt(vx * vx + vy * vy)
+            cg = (rho * rho + d * d - re * re) / (2 * rho * d)
+            if cg >= 1:
+                continue
+            a = (mp.atan2(vx, -vy) - mp.acos(max(cg, -1))) % (2 * mp.pi)
+            if rho * a <= cap:
+                best = min(best, rho * a)
+        return float(best) if best <= cap else math.inf
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**31))
+def test_curve_contacts_to_the_last_digits_for_any_radius(seed):
+    # radii from centimetres to 1e9 m (a turn rate of 1e-9 rad/s is still a curve):
+    # nearly straight curves are where 1 - cos(gamma) cancels if taken naively
+    rng = np.random.default_rng(seed)
+    re = float(rng.uniform(0.05, 0.5))
+    px, py = rng.uniform(-2, 2, (2, 30))
+    keep = np.hypot(px, py) > 1.01 * re
+    px, py = np.ascontiguousarray(px[keep]), np.ascontiguousarray(py[keep])
+    th = float(rng.uniform(-3, 3))
+    v = rng.uniform(0.05, 1.0, 12) * rng.choice([-1.0, 1.0], 12)
+    w = rng.choice([-1.0, 1.0], 12) * 10.0 ** rng.uniform(-9, 0.5, 12)
+    cands = np.column_stack([v, w, np.zeros(12)])
+    cap = 1.5
+    ev = evaluate(cands, False, 0.0, 0.0, th, 1.0, px, py, re, cap, 5.0, 5.0)
+    for i in range(12):
+        want = mp_contact(v[i], w[i], th, px, py, re, max(cap, abs(v[i])))
+        got = ev[i, 0]
+        if math.isinf(want):
+            assert math.isinf(got), (v[i], w[i], got)
+        else:
+            assert abs(got - want) <= 1e-12 * max(1.0, want), (v[i], w[i], got, want)
+
+
 def test_window_is_within_limits_and_reachable():
     robot = RobotSpec(max_speed=0.5, min_speed=-0.1, max_omega=1.0, max_accel=0.8, max_alpha=2.0)
     st_ = State(0, 0, 0, v=0.45, omega=-0.95)

@@ -26,6 +26,60 @@ from navlab.local.dwa import critics
 _TWO_PI = 2.0 * math.pi
 #: |omega| below this (rad/s) is a straight line.
 _W_EPS = 1e-9
+#: Radians added to the angular pre-test's bound, so that rounding never drops a contact.
+_ANGLE_SLACK = 1e-7
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _first_above(a: Any, n: int, x: float, right: bool) -> int:  # pragma: no cover
+    """The first index of the sorted ``a[:n]`` whose value is ``>= x`` (``> x`` if ``right``).
+
+    ``np.searchsorted``, inlined: numba's own is far slower on a scalar (~100 ns a call).
+    """
+    lo = 0
+    hi = n
+    while lo < hi:
+        mid = (lo + hi) >> 1
+        if a[mid] < x or (right and a[mid] == x):
+            lo = mid + 1
+        else:
+            hi = mid
+    return lo
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _angle_bound(theta: float, st: float, ct: float, sg: float,
+                 cg: float) -> tuple[int, float, float]:  # pragma: no cover - compiled
+    """The angular pre-test of a left turn that sweeps ``theta`` (``0 < theta < 2 pi``).
+
+    ``st, ct`` are ``sin, cos theta``; ``sg, cg`` those of ``gamma_max`` (``0, -1``
+    for ``pi``). Returns ``(kind, ubx, uby)``, ``u(beta) = (ubx, uby)`` for ``beta =
+    theta + gamma_max`` (turned on by ``_ANGLE_SLACK``): kind 1 when ``beta <= pi``
+    (reject ``P - C`` outside the sector ``[0, beta]``), 2 when ``pi < beta < 2 pi``
+    (reject it inside ``(beta, 2 pi)``), 0 when ``beta >= 2 pi`` (reject nothing).
+    Sines and cosines by angle addition; the kind from them (``theta + gamma <= pi``
+    exactly when ``theta <= pi`` and ``cos theta >= -cos gamma``; ``theta + gamma <
+    2 pi`` when ``theta < pi`` and ``gamma <= pi / 2``, or ``cos theta < cos gamma``).
+    """
+    sb = st * cg + ct * sg
+    cb = ct * cg - st * sg
+    ubx = sb + _ANGLE_SLACK * cb
+    uby = -(cb - _ANGLE_SLACK * sb)
+    if theta <= math.pi and ct >= -cg:
+        return 1, ubx, uby
+    # (kept 1e-6 clear of 2 pi, where the turned-on bound would wrap round)
+    if theta < math.pi - 1e-6 or (cg > 0.0 and (theta < math.pi or ct < cg - 1e-6)):
+        return 2, ubx, uby
+    return 0, 0.0, 0.0
+
+
+@njit(cache=True, nogil=True, inline="always")
+def _live(nxt: Any, t: int) -> int:  # pragma: no cover - compiled
+    """The first index ``>= t`` not linked past in ``nxt`` (links halved on the way)."""
+    while nxt[t] != t:
+        nxt[t] = nxt[nxt[t]]
+        t = nxt[t]
+    return t
 
 
 @njit(cache=True, nogil=True, fastmath={"contract", "arcp", "afn", "reassoc"})
@@ -93,7 +147,8 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
     goal_d = math.sqrt((gx - x) ** 2 + (gy - y) ** 2)
     goal_reach = goal_tol
     # per candidate: speed, reach, the direction of motion (robot frame), and for a
-    # curve its radius, its mirror into a forward left turn and its sweep's box
+    # curve its radius, its mirror into a forward left turn and its sweep (the angle
+    # theta turned within the reach, with its sine and cosine when below a full turn)
     speeds = np.empty(n)
     caps = np.empty(n)
     dists = np.full(n, np.inf)
@@ -102,8 +157,8 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
     rhos = np.zeros(n)
     thetas = np.empty(n)
     cthetas = np.empty(n)
+    sthetas = np.empty(n)
     side = np.full(n, -1, dtype=np.int64)
-    box = np.empty((n, 3))
     for c in range(n):
         if holonomic:
             vx = cands[c, 0]
@@ -139,13 +194,9 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
         side[c] = (0 if v > 0.0 else 2) + (0 if v * w > 0.0 else 1)
         theta = cap / rho
         thetas[c] = theta
-        cthetas[c] = math.cos(theta) if theta < math.pi else -2.0
-        # the bounding box of the canonical arc x = rho sin(a), y = rho (1 - cos(a)),
-        # a in [0, theta], grown by re
-        sweep = min(theta, _TWO_PI)
-        box[c, 0] = -re if sweep <= math.pi else -rho - re
-        box[c, 1] = (rho * math.sin(sweep) if sweep < 0.5 * math.pi else rho) + re
-        box[c, 2] = (rho * (1.0 - math.cos(sweep)) if sweep < math.pi else 2.0 * rho) + re
+        if theta < _TWO_PI:
+            cthetas[c] = math.cos(theta)
+            sthetas[c] = math.sin(theta)
     # straight lines: each on its own, nearest point first, until the best contact
     for c in range(n):
         if speeds[c] == 0.0 or side[c] >= 0 or dists[c] == 0.0:
@@ -174,6 +225,13 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
     # point's curves are a contiguous run (two binary searches), and visiting the
     # points nearest first gives every curve its band points nearest first, as a
     # per-curve scan would, without testing the others.
+    # Before the exact test, a cheap one on the angle: a point P, seen from the circle's
+    # centre C at angle phi (from the start, turning left: u(a) = (sin a, -cos a)),
+    # is entered by the disc at phi - gamma, gamma <= gamma_max (sin gamma_max =
+    # re / rho; pi when rho <= re), so no contact comes within the sweep theta when phi
+    # lies in (beta, 2 pi), beta = theta + gamma_max (:func:`_angle_bound`). The
+    # curves of each side are copied in radius order, contiguous for the inner loop,
+    # and their contacts copied back.
     order_c = np.argsort(rhos)
     for sd in range(4):
         cnt = 0
@@ -184,19 +242,50 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
             continue
         ids = np.empty(cnt, dtype=np.int64)
         rs = np.empty(cnt)
+        cap_s = np.empty(cnt)
+        dist_s = np.empty(cnt)
+        th_s = np.empty(cnt)
+        cth_s = np.empty(cnt)
+        sth_s = np.empty(cnt)
+        sgm_s = np.empty(cnt)
+        cgm_s = np.empty(cnt)
+        kind_s = np.zeros(cnt, dtype=np.int64)
+        ubx_s = np.empty(cnt)
+        uby_s = np.empty(cnt)
+        nxt = np.arange(cnt + 1)
         k = 0
         cap_max = 0.0
         for j in range(n):
             c = order_c[j]
-            if side[c] == sd:
-                ids[k] = c
-                rs[k] = rhos[c]
-                k += 1
-                cap_max = max(cap_max, caps[c])
+            if side[c] != sd:
+                continue
+            ids[k] = c
+            rho = rhos[c]
+            rs[k] = rho
+            cap_s[k] = caps[c]
+            dist_s[k] = dists[c]
+            theta = thetas[c]
+            th_s[k] = theta
+            cth_s[k] = cthetas[c] if theta < math.pi else -2.0
+            sth_s[k] = sthetas[c] if theta < math.pi else 0.0
+            if rho > re:
+                sgm = re / rho
+                cgm = math.sqrt(1.0 - sgm * sgm)
+            else:
+                sgm = 0.0
+                cgm = -1.0
+            sgm_s[k] = sgm
+            cgm_s[k] = cgm
+            if theta < _TWO_PI:
+                kind_s[k], ubx_s[k], uby_s[k] = _angle_bound(theta, sthetas[c], cthetas[c],
+                                                             sgm, cgm)
+            cap_max = max(cap_max, caps[c])
+            k += 1
         mx = 1.0 if sd < 2 else -1.0
         my = 1.0 if sd % 2 == 0 else -1.0
         for q in range(m):
-            if lower[q] > cap_max:
+            lq = lower[q]
+            if lq > cap_max:
                 break
             px = mx * qx[q]
             py = my * qy[q]
@@ -204,44 +293,70 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
                 continue  # below the band of every left turn
             a2 = 0.5 * (n2[q] - re2)
             r_lo = a2 / (py + re) * (1.0 - 1e-12)
-            lo_i = np.searchsorted(rs, r_lo)
+            lo_i = _first_above(rs, cnt, r_lo, False)
             hi_i = cnt
             if py > re:
-                hi_i = np.searchsorted(rs, a2 / (py - re) * (1.0 + 1e-12), side="right")
-            for t in range(lo_i, hi_i):
-                c = ids[t]
-                dist = dists[c]
-                if lower[q] >= dist or lower[q] > caps[c]:
+                hi_i = _first_above(rs, cnt, a2 / (py - re) * (1.0 + 1e-12), True)
+            # the live curves of the run: a curve whose contact (or reach) is already
+            # nearer than this point's lower bound is settled for every later point
+            # too (they come nearest first), so it is linked past for good
+            t = _live(nxt, lo_i)
+            while t < hi_i:
+                dist = dist_s[t]
+                if lq >= dist or lq > cap_s[t]:
+                    nxt[t] = t + 1
+                    t = _live(nxt, t + 1)
                     continue
-                if px < box[c, 0] or px > box[c, 1] or py > box[c, 2]:
+                here = t
+                t = _live(nxt, t + 1)
+                rho = rs[here]
+                vy = py - rho
+                kd = kind_s[here]
+                if kd == 1 and (px < 0.0 or px * uby_s[here] - vy * ubx_s[here] < 0.0):
                     continue
-                rho = rhos[c]
-                rr = rho * rho
-                d2 = n2[q] - 2.0 * rho * py + rr
-                d = math.sqrt(d2)
-                cg = (rr + d2 - re2) / (2.0 * rho * d)
-                if cg >= 1.0:
+                if kd == 2 and px < 0.0 and ubx_s[here] * vy - uby_s[here] * px > 0.0:
+                    continue
+                # in the band: |d - rho| < re, d = |P - C|; with d - rho taken as
+                # (|P|^2 - 2 rho P_y) / (d + rho) and 1 - cos(gamma) as (re^2 -
+                # (d - rho)^2) / (2 rho d), there is no cancellation even when rho is
+                # huge (a nearly straight curve), where cos(gamma) itself is 1 - tiny
+                d = math.sqrt(px * px + vy * vy)
+                dd = (n2[q] - 2.0 * rho * py) / (d + rho)
+                omc = (re - dd) * (re + dd) / (2.0 * rho * d)
+                if omc <= 0.0:
                     continue
                 # the contact angle, without trigonometry until it counts: with u the
                 # unit vector from the centre to the point, the disc is entered at u
                 # turned back by gamma, e = (ex, ey); from the start (0, -1) that is
-                # a turn of atan2(ex, -ey), within the sweep theta < pi exactly when
-                # ex >= 0 and -ey >= cos(theta)
-                sg = math.sqrt(max(1.0 - cg * cg, 0.0)) if cg > -1.0 else 0.0
-                cg = max(cg, -1.0)
+                # a turn of a = atan2(ex, -ey), within a sweep theta < pi exactly when
+                # ex >= 0 and sin(theta - a) >= 0 (accurate for small angles too)
+                if omc < 2.0:
+                    cg = 1.0 - omc
+                    sg = math.sqrt(omc * (2.0 - omc))
+                else:
+                    cg = -1.0
+                    sg = 0.0
                 ux_ = px / d
-                uy_ = (py - rho) / d
+                uy_ = vy / d
                 ex = ux_ * cg + uy_ * sg
                 ey = -ux_ * sg + uy_ * cg
-                ctheta = cthetas[c]
-                if ctheta > -2.0 and not (ex >= 0.0 and -ey >= ctheta):
+                ctheta = cth_s[here]
+                if ctheta > -2.0 and not (ex >= 0.0 and sth_s[here] * -ey - ctheta * ex >= 0.0):
                     continue
                 s = rho * (math.atan2(ex, -ey) % _TWO_PI)
                 if s < dist:
-                    dists[c] = s
-                    if s / rho < thetas[c]:
-                        thetas[c] = s / rho
-                        cthetas[c] = math.cos(s / rho) if s / rho < math.pi else -2.0
+                    dist_s[here] = s
+                    a_new = s / rho
+                    if a_new < th_s[here]:
+                        # the sweep ends at the contact, whose direction from the
+                        # centre is e = u(a_new) = (sin a_new, -cos a_new)
+                        th_s[here] = a_new
+                        cth_s[here] = -ey if a_new < math.pi else -2.0
+                        sth_s[here] = ex
+                        kind_s[here], ubx_s[here], uby_s[here] = _angle_bound(
+                            a_new, ex, -ey, sgm_s[here], cgm_s[here])
+        for t in range(cnt):
+            dists[ids[t]] = dist_s[t]
     for c in range(n):
         speed = speeds[c]
         if holonomic:
