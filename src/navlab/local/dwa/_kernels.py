@@ -510,42 +510,47 @@ def score_window(cands: Any, ev: Any, holonomic: bool, x: float, y: float, th: f
         ts = max(speed / max_accel, abs(w) / max_alpha)
         stop = 0.5 * speed * ts
         ok = speed == 0.0 or speed * dt + stop <= dist
-        # the direction of motion at the end of the horizon
-        if holonomic:
-            end_dir = math.atan2(cands[c, 1], cands[c, 0]) if speed > 0.0 else th
-        else:
-            end_dir = ev[c, 3] + (math.pi if v < 0.0 else 0.0)
         if objective == 0:
-            # where the robot stops if it holds this for dt, then brakes on the curve
+            # where the robot stops if it holds this for dt, then brakes on the curve,
+            # and its direction of motion there (a unit vector)
             s = min(speed * dt + stop, dist)
             if holonomic:
                 if speed > 0.0:
-                    hx = x + cands[c, 0] / speed * s
-                    hy = y + cands[c, 1] / speed * s
+                    hux = cands[c, 0] / speed
+                    huy = cands[c, 1] / speed
+                    hx = x + hux * s
+                    hy = y + huy * s
                 else:
-                    hx, hy = x, y
-                hd = end_dir
+                    hx, hy, hux, huy = x, y, cs, sn
             else:
                 tau = s / speed if speed > 0.0 else dt
-                hth = th + w * tau
                 if abs(w) > 1e-9:
+                    hth = th + w * tau
+                    sa = math.sin(hth)
+                    ca = math.cos(hth)
                     rr = v / w
-                    hx = x + rr * (math.sin(hth) - sn)
-                    hy = y - rr * (math.cos(hth) - cs)
+                    hx = x + rr * (sa - sn)
+                    hy = y - rr * (ca - cs)
                 else:
+                    sa, ca = sn, cs
                     hx = x + v * tau * cs
                     hy = y + v * tau * sn
-                hd = hth + (math.pi if v < 0.0 else 0.0)
+                hux, huy = (-ca, -sa) if v < 0.0 else (ca, sa)
             # clearance along at most half a turn (a circle that never meets anything
             # only brings the robot back)
             dc = dist
             if abs(w) > 1e-9 and speed > 0.0:
                 dc = min(dc, math.pi * speed / abs(w))
-            t1 = critics.heading(hx, hy, hd, tx, ty)
+            t1 = critics.heading_along(hx, hy, hux, huy, tx, ty)
             t2 = critics.clearance(dc, cap)
             t3 = critics.velocity(speed, max_speed, want)
             t4 = critics.goal_reached(ev[c, 4], goal_tol)
         else:
+            # the direction of motion at the end of the horizon
+            if holonomic:
+                end_dir = math.atan2(cands[c, 1], cands[c, 0]) if speed > 0.0 else th
+            else:
+                end_dir = ev[c, 3] + (math.pi if v < 0.0 else 0.0)
             t1 = critics.velocity(speed, max_speed, want)
             t2 = critics.nf_alignment(end_dir, descent[c])
             t3 = critics.nf_progress(nf0, nf_end[c], nf_scale)
@@ -558,6 +563,50 @@ def score_window(cands: Any, ev: Any, holonomic: bool, x: float, y: float, th: f
         score = weights[0] * t1 + weights[1] * t2 + weights[2] * t3 + weights[3] * t4
         out[c, 5] = score if ok else -np.inf
     return out
+
+
+@njit(cache=True, nogil=True)
+def evaluate_scored(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon: float,
+                    ox: Any, oy: Any, re: float, cap: float, gx: float, gy: float,
+                    goal_tol: float, dt: float, max_speed: float, max_accel: float,
+                    max_alpha: float, tx: float, ty: float, want: float, weights: Any,
+                    nf_scale: float) -> Any:  # pragma: no cover - compiled
+    """:func:`evaluate`, then :func:`score_window` with the classic objective, in one call.
+
+    Returns ``(ev, sc, best)``: both functions' arrays and the index of the highest
+    score (the first of equals, as ``np.argmax``), ``-1`` when no candidate is
+    admissible. One compiled call per control period instead of two, and no pass
+    over the scores in Python.
+    """
+    ev = evaluate(cands, holonomic, x, y, th, horizon, ox, oy, re, cap, gx, gy, goal_tol)
+    empty = np.zeros(0)
+    sc = score_window(cands, ev, holonomic, x, y, th, dt, max_speed, max_accel, max_alpha, 0,
+                      tx, ty, want, cap, goal_tol, weights, empty, empty, 0.0, nf_scale)
+    best = -1
+    top = -np.inf
+    for c in range(cands.shape[0]):
+        if sc[c, 5] > top:
+            top = sc[c, 5]
+            best = c
+    return ev, sc, best
+
+
+@njit(cache=True, nogil=True)
+def face_points_m(blocked: Any, ci: int, cj: int, half: int, ox: float, oy: float,
+                  res: float) -> Any:  # pragma: no cover - compiled
+    """:func:`boundary_points` in metres: two arrays ``x, y``.
+
+    ``ox, oy`` is the map's lower-left corner, ``res`` its resolution; row 0 is its top.
+    """
+    faces = boundary_points(blocked, ci, cj, half)
+    m = faces.shape[0]
+    h = blocked.shape[0]
+    xs = np.empty(m)
+    ys = np.empty(m)
+    for k in range(m):
+        xs[k] = ox + (faces[k, 0] + 0.5) * res
+        ys[k] = oy + (h - faces[k, 1] - 0.5) * res
+    return xs, ys
 
 
 @njit(cache=True, nogil=True)

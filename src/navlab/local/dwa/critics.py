@@ -36,6 +36,7 @@ __all__ = [
     "clearance",
     "goal_reached",
     "heading",
+    "heading_along",
     "nf_alignment",
     "nf_progress",
     "preferred_speed",
@@ -61,6 +62,24 @@ def heading(px: float, py: float, direction: float, tx: float,
     (1.0, 0.0)
     """
     return 1.0 - abs(_wrap(math.atan2(ty - py, tx - px) - direction)) / math.pi
+
+
+@njit(**_C)
+def heading_along(px: float, py: float, ux: float, uy: float, tx: float,
+                  ty: float) -> float:  # pragma: no cover - compiled
+    """:func:`heading` with the direction of motion given as a unit vector ``(ux, uy)``.
+
+    The angle to the target is ``atan2(u x t, u . t)``, already in ``[-pi, pi]``: one
+    arctangent, no wrapping (the window scores hundreds of candidates a step).
+
+    Examples
+    --------
+    >>> heading_along(0.0, 0.0, 1.0, 0.0, 0.0, 1.0), heading_along(0.0, 0.0, -1.0, 0.0, 1.0, 0.0)
+    (0.5, 0.0)
+    """
+    dx = tx - px
+    dy = ty - py
+    return 1.0 - abs(math.atan2(ux * dy - uy * dx, ux * dx + uy * dy)) / math.pi
 
 
 @njit(**_C)

@@ -38,7 +38,7 @@ import numpy as np
 
 from navlab.local.base import Controller, Observation, PathCursor
 from navlab.local.dwa import critics
-from navlab.local.dwa._kernels import boundary_points, evaluate, score_window
+from navlab.local.dwa._kernels import evaluate, evaluate_scored, face_points_m, score_window
 from navlab.local.dwa.window import candidates
 from navlab.local.navfn import NavigationFunction
 from navlab.local.registry import register
@@ -108,6 +108,10 @@ class DWA(Controller):
                     if self.params["objective"] == "global" else None)
         self.steps = 0
         self.braked = 0
+        names = (("heading", "clearance", "velocity", "goal")
+                 if self.params["objective"] == "classic" else ("vel", "nf", "dnf", "goal"))
+        self._names = names
+        self._weights = np.array([float(self.params[k]) for k in names])
 
     # ------------------------------------------------------------------ pieces
     def obstacles(self, obs: Observation) -> tuple[np.ndarray, np.ndarray]:
@@ -118,10 +122,9 @@ class DWA(Controller):
         f = obs.known.frame
         ci, cj = f.cell_of(obs.state.x, obs.state.y)
         half = math.ceil((self.reach() + self.clearance_radius) / f.res) + 1
-        faces = boundary_points(np.ascontiguousarray(obs.known.grid.occupancy), ci, cj, half)
-        # f.to_world, written out: two contiguous arrays without a stack and a split
-        return (f.ox + (faces[:, 0] + 0.5) * f.res,
-                f.oy + (f.height - faces[:, 1] - 0.5) * f.res)
+        xs, ys = face_points_m(np.ascontiguousarray(obs.known.grid.occupancy), ci, cj, half,
+                               f.ox, f.oy, f.res)
+        return xs, ys
 
     @property
     def clearance_radius(self) -> float:
@@ -151,61 +154,66 @@ class DWA(Controller):
 
         Returns the ``candidates`` (rows ``(v, omega, 0)``, or ``(vx, vy, 0)``), each
         one's ``dist`` along its curve, ``end`` pose at the horizon, ``admissible``
-        mask, ``terms`` (the objective's four critics by name) and ``score``.
+        mask, ``terms`` (the objective's four critics by name), ``score`` and the
+        index ``best`` that :meth:`step` commands (``-1``: nothing admissible).
         """
+        cands, ev, sc, best = self._window(obs)
+        return {"candidates": cands, "dist": ev[:, 0], "end": ev[:, 1:4],
+                "admissible": sc[:, 0] > 0.5, "speed": ev[:, 5],
+                "terms": {k: sc[:, 1 + i] for i, k in enumerate(self._names)},
+                "score": sc[:, 5], "best": best}
+
+    def _window(self, obs: Observation) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
+        """Candidates, their curves (``evaluate``), scores (``score_window``), the best."""
         p = self.params
         st = obs.state
         robot = self.robot
         cands = candidates(robot, st, obs.dt, p["v_samples"], p["w_samples"])
         ox, oy = self.obstacles(obs)
-        ev = evaluate(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
-                      self.clearance_radius, p["clearance_cap"], self.goal[0], self.goal[1],
-                      p["goal_tolerance"])
-        gdist = math.hypot(self.goal[0] - st.x, self.goal[1] - st.y)
+        gx, gy = self.goal
+        gdist = math.hypot(gx - st.x, gy - st.y)
         want = critics.preferred_speed(robot.max_speed, gdist, robot.max_accel)
-        empty = np.zeros(0)
+        nf_scale = robot.max_speed * p["horizon"]
         if p["objective"] == "classic":
-            names = ("heading", "clearance", "velocity", "goal")
             tx, ty = self.target(obs)
-            nf_end, descent, nf0, kind = empty, empty, 0.0, 0
             if not robot.holonomic and obs.path is not None:
                 # a carrot on the global path beside or behind: slow down and turn onto
                 # it (alone, heading for a far goal round an obstacle, it keeps going)
                 want = min(want, critics.turning_speed(st.x, st.y, st.theta, tx, ty,
                                                        robot.max_omega))
-        else:
-            names = ("vel", "nf", "dnf", "goal")
-            assert self._nf is not None
-            ends = np.ascontiguousarray(ev[:, 1:3])
-            nf_end = self._nf.values(obs.known, ends)
-            descent = self._nf.descent(obs.known, ends)
-            nf0 = float(self._nf.values(obs.known, [(st.x, st.y)])[0])
-            tx, ty, kind = self.goal[0], self.goal[1], 1
-        weights = np.array([float(p[k]) for k in names])
+            ev, sc, best = evaluate_scored(
+                cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
+                self.clearance_radius, p["clearance_cap"], gx, gy, p["goal_tolerance"], obs.dt,
+                robot.max_speed, robot.max_accel, robot.max_alpha, tx, ty, want, self._weights,
+                nf_scale)
+            return cands, ev, sc, int(best)
+        ev = evaluate(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
+                      self.clearance_radius, p["clearance_cap"], gx, gy, p["goal_tolerance"])
+        assert self._nf is not None
+        ends = np.ascontiguousarray(ev[:, 1:3])
+        nf_end = self._nf.values(obs.known, ends)
+        descent = self._nf.descent(obs.known, ends)
+        nf0 = float(self._nf.values(obs.known, [(st.x, st.y)])[0])
         sc = score_window(cands, ev, robot.holonomic, st.x, st.y, st.theta, obs.dt,
-                          robot.max_speed, robot.max_accel, robot.max_alpha, kind, tx, ty,
-                          want, p["clearance_cap"], p["goal_tolerance"], weights, nf_end,
-                          descent, nf0, robot.max_speed * p["horizon"])
-        return {"candidates": cands, "dist": ev[:, 0], "end": ev[:, 1:4],
-                "admissible": sc[:, 0] > 0.5, "speed": ev[:, 5],
-                "terms": {k: sc[:, 1 + i] for i, k in enumerate(names)}, "score": sc[:, 5]}
+                          robot.max_speed, robot.max_accel, robot.max_alpha, 1, gx, gy,
+                          want, p["clearance_cap"], p["goal_tolerance"], self._weights, nf_end,
+                          descent, nf0, nf_scale)
+        score = sc[:, 5]
+        best = int(np.argmax(score)) if np.isfinite(score).any() else -1
+        return cands, ev, sc, best
 
     # -------------------------------------------------------------------- step
     def step(self, obs: Observation) -> Command:
         """One control period (see the module notes)."""
-        ev = self.evaluate(obs)
-        score = ev["score"]
-        cands = ev["candidates"]
+        cands, ev, sc, k = self._window(obs)
         self.steps += 1
-        if np.isfinite(score).any():
-            k = int(np.argmax(score))
-        else:
+        if k < 0:
             k = len(cands) - 1  # nothing admissible: brake
             self.braked += 1
         if self.record:
-            self.last_debug = {"candidates": cands, "admissible": ev["admissible"],
+            self.last_debug = {"candidates": cands, "admissible": sc[:, 0] > 0.5,
                                "chosen": k, "horizon": self.params["horizon"],
-                               "dist": ev["dist"]}
+                               "dist": ev[:, 0]}
         c = cands[k]
         if self.robot.holonomic:
             st = obs.state
