@@ -78,8 +78,13 @@ def time_controller(name: str, scen: object, obs: Observation, repeat: int) -> t
 
 
 def dwa_parts(scen: object, obs: Observation, repeat: int) -> dict[str, float]:
-    """Median ms of the DWA step's compiled parts on the same inputs as its step."""
-    from navlab.local.dwa import _kernels
+    """Median ms of the DWA step and of its parts on the same inputs as its step.
+
+    Interleaved (step, candidates, obstacles, target, the compiled window call, in
+    turn, ``repeat`` rounds) so that a drift of the machine's speed moves them all.
+    The step here keeps its cursor on the path (as in a run).
+    """
+    from navlab.local.dwa import _kernels, critics
     from navlab.local.dwa.window import candidates
 
     ctrl = registry.make("dwa", scen.robot, scen.controller_params)
@@ -88,21 +93,26 @@ def dwa_parts(scen: object, obs: Observation, repeat: int) -> dict[str, float]:
     p, st, robot = ctrl.params, obs.state, scen.robot
     cands = candidates(robot, st, obs.dt, p["v_samples"], p["w_samples"])
     ox, oy = ctrl.obstacles(obs)
+    tx, ty = ctrl.target(obs)
+    want = critics.preferred_speed(robot.max_speed, math.hypot(ctrl.goal[0] - st.x,
+                                                               ctrl.goal[1] - st.y),
+                                   robot.max_accel)
     args = (cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
             ctrl.clearance_radius, p["clearance_cap"], ctrl.goal[0], ctrl.goal[1],
-            p["goal_tolerance"])
-    out = {}
-    for name, fn in (("candidates", lambda: candidates(robot, st, obs.dt, p["v_samples"],
-                                                       p["w_samples"])),
-                     ("obstacles", lambda: ctrl.obstacles(obs)),
-                     ("curve kernel", lambda: _kernels.evaluate(*args))):
-        ts = []
-        for _ in range(repeat):
+            p["goal_tolerance"], obs.dt, robot.max_speed, robot.max_accel, robot.max_alpha,
+            tx, ty, want, ctrl._weights, robot.max_speed * p["horizon"])
+    fns = {"step": lambda: ctrl.step(obs),
+           "candidates": lambda: candidates(robot, st, obs.dt, p["v_samples"], p["w_samples"]),
+           "obstacles": lambda: ctrl.obstacles(obs),
+           "target": lambda: ctrl.target(obs),
+           "curves and scores (compiled)": lambda: _kernels.evaluate_scored(*args)}
+    ts: dict[str, list[float]] = {k: [] for k in fns}
+    for _ in range(repeat):
+        for name, fn in fns.items():
             t0 = time.perf_counter()
             fn()
-            ts.append((time.perf_counter() - t0) * 1e3)
-        out[name] = statistics.median(ts)
-    return out
+            ts[name].append((time.perf_counter() - t0) * 1e3)
+    return {k: statistics.median(v) for k, v in ts.items()}
 
 
 def in_runs(names: list[str]) -> dict[str, dict[str, float]]:
@@ -208,10 +218,10 @@ def main() -> None:
         rows[name] = {"median_ms": med, "min_ms": lo}
         print(f"{name:<16} {med:10.3f} {lo:8.3f}")
     parts = dwa_parts(scen, obs, args.repeat)
-    print("DWA step, of which (medians, ms): " + ", ".join(
-        f"{k} {v:.3f}" for k, v in parts.items())
-        + "; the rest (scoring, target, Python) "
-        + f"{rows['dwa']['median_ms'] - sum(parts.values()):.3f}")
+    whole = parts.pop("step")
+    print(f"DWA step (cursor kept, interleaved with its parts) {whole:.3f} ms, of which "
+          "(medians, ms): " + ", ".join(f"{k} {v:.3f}" for k, v in parts.items())
+          + f"; the rest (Python) {whole - sum(parts.values()):.3f}")
     runs = in_runs(["dwa"])
     r = runs["dwa"]
     print(f"DWA step inside whole runs (every built-in scenario, DWA + A*, {r['steps']} "

@@ -178,7 +178,9 @@ class GridGraph:
         self.max_cost = float(free_cost.max()) if free_cost is not None and free_cost.size else 1.0
         self._spare: list[Workspace] = []
         self._derived: dict[Hashable, Any] = {}
-        self._lock = threading.Lock()
+        # re-entrant: a derived structure's build may ask for another (a table built on
+        # the free cells asks for them)
+        self._lock = threading.RLock()
 
     def derived(self, key: Hashable, build: Callable[[GridGraph], T]) -> T:
         """Something per map that a planner needs, built on first use and kept.
