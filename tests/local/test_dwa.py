@@ -285,8 +285,8 @@ sim: {{time_limit: 30}}
 
 
 def _faces_brute(blocked: np.ndarray, ci: int, cj: int, half: int) -> set[tuple[float, float]]:
-    """Corners and midpoints of every face between a blocked cell (or a cell beyond the
-    map edge) in the window and a free cell of the map."""
+    """The corners of every face between a blocked cell (or a cell beyond the map edge)
+    in the window and a free cell of the map."""
     h, w = blocked.shape
 
     def is_blocked(i: int, j: int) -> bool:
@@ -302,8 +302,37 @@ def _faces_brute(blocked: np.ndarray, ci: int, cj: int, half: int) -> set[tuple[
                     continue
                 fx, fy = i + 0.5 * di, j + 0.5 * dj
                 tx, ty = 0.5 * abs(dj), 0.5 * abs(di)
-                pts |= {(fx - tx, fy - ty), (fx, fy), (fx + tx, fy + ty)}
+                pts |= {(fx - tx, fy - ty), (fx + tx, fy + ty)}
     return pts
+
+
+@settings(max_examples=40, deadline=None)
+@given(seed=st.integers(0, 2**31))
+def test_a_centre_kept_the_corner_radius_from_the_corners_keeps_the_radius_from_the_faces(seed):
+    # independently: the exact distance from random centres to every blocked square
+    from navlab.local.dwa._kernels import boundary_points, corner_radius
+
+    rng = np.random.default_rng(seed)
+    blocked = rng.random((10, 10)) < 0.15
+    blocked[3:8, 3:8] = False   # open space round the centre, so some centres are kept
+    res = float(rng.choice([0.05, 0.1, 0.25]))
+    r = float(rng.uniform(0.2, 1.2)) * res
+    corners = boundary_points(blocked, 5, 5, 20) * res      # cell units -> metres
+    rows, cols = np.nonzero(blocked)
+    centres = rng.uniform(-0.5 * res, 10.5 * res, (4000, 2))
+    cx, cy = centres[:, 0:1], centres[:, 1:2]
+    # square of cell (col, row) spans [col - 1/2, col + 1/2] x [row - 1/2, row + 1/2]
+    dx = np.maximum(np.abs(cx - cols[None] * res) - 0.5 * res, 0.0)
+    dy = np.maximum(np.abs(cy - rows[None] * res) - 0.5 * res, 0.0)
+    to_squares = np.hypot(dx, dy).min(axis=1) if len(rows) else np.full(len(centres), np.inf)
+    inside_map = ((centres >= -0.5 * res) & (centres <= 9.5 * res)).all(axis=1)
+    to_corners = np.hypot(cx - corners[None, :, 0], cy - corners[None, :, 1]).min(axis=1)
+    # a centre in free space (off every square and inside the map) that keeps the
+    # corner radius from the corners keeps r from every square
+    free = inside_map & (to_squares > 0)
+    kept = free & (to_corners >= corner_radius(r, res))
+    assert kept.any()
+    assert np.all(to_squares[kept] >= r - 1e-12), (r, res, to_squares[kept].min())
 
 
 @pytest.mark.parametrize("seed", range(6))

@@ -427,23 +427,39 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
     return out
 
 
+def corner_radius(radius: float, res: float) -> float:
+    """The clearance (m) to keep from face corners so as to keep ``radius`` from the faces.
+
+    ``sqrt(radius^2 + (res / 2)^2)`` for cells of side ``res`` (see
+    :func:`boundary_points`).
+
+    Examples
+    --------
+    >>> round(corner_radius(0.2, 0.1), 4)
+    0.2062
+    """
+    return math.sqrt(radius * radius + 0.25 * res * res)
+
+
 @njit(cache=True, nogil=True)
 def boundary_points(blocked: Any, ci: int, cj: int, half: int) -> Any:  # pragma: no cover
-    """Points on the faces of blocked cells that border free space, in a square window.
+    """The corners of the faces of blocked cells that border free space, in a square window.
 
     For every face of a blocked cell whose neighbour across it is free, its two corners
-    and its midpoint, in continuous cell coordinates (a corner shared by two faces in
-    line once; a corner of two faces at an angle may appear twice). The map edge is a
-    wall: the cells just beyond it count as blocked, so a free cell on the border has
-    its outer face too. Points half a cell apart stand in for the squares: a disc of
-    radius ``r`` kept off them overlaps a face by at most ``r - sqrt(r^2 - 1/16)`` cells.
+    in continuous cell coordinates (a corner shared by two faces in line once; a corner
+    of two faces at an angle may appear twice). The map edge is a wall: the cells just
+    beyond it count as blocked, so a free cell on the border has its outer face too.
+    The corners stand in for the squares exactly when the clearance is grown: a disc
+    whose centre keeps ``sqrt(r^2 + 1/4)`` cells from every corner keeps ``r`` from
+    every face (the nearest point of a unit face to a centre that is that far from both
+    its ends is at least ``r`` away), see :func:`corner_radius`.
     """
     h, w = blocked.shape
     i0 = max(ci - half, -1)
     i1 = min(ci + half, w)
     j0 = max(cj - half, -1)
     j1 = min(cj + half, h)
-    cap = 12 * max(i1 - i0 + 1, 0) * max(j1 - j0 + 1, 0)
+    cap = 8 * max(i1 - i0 + 1, 0) * max(j1 - j0 + 1, 0)
     out = np.empty((cap, 2), dtype=np.float64)
     n = 0
     for j in range(j0, j1 + 1):
@@ -455,18 +471,16 @@ def boundary_points(blocked: Any, ci: int, cj: int, half: int) -> Any:  # pragma
                 nj = j + dj
                 if ni < 0 or nj < 0 or ni >= w or nj >= h or blocked[nj, ni]:
                     continue
-                # the face between (i, j) and its free neighbour: its first corner and
-                # midpoint; its second corner unless the next cell along the face has
-                # the same open face (whose first corner it is)
+                # the face between (i, j) and its free neighbour: its first corner;
+                # its second corner unless the next cell along the face has the same
+                # open face (whose first corner it is)
                 fx = i + 0.5 * di
                 fy = j + 0.5 * dj
                 tx = 0.5 * abs(dj)
                 ty = 0.5 * abs(di)
                 out[n, 0] = fx - tx
                 out[n, 1] = fy - ty
-                out[n + 1, 0] = fx
-                out[n + 1, 1] = fy
-                n += 2
+                n += 1
                 ai = i + abs(dj)
                 aj = j + abs(di)
                 bi = ai + di

@@ -2,13 +2,15 @@ r"""The Dynamic Window Approach as a controller (``--controller dwa``).
 
 Each control period:
 
-1. **Obstacles**: with ``use_map`` (the default), points every half cell on the faces
-   of the known map's obstacles near the robot that border free space; the known map
+1. **Obstacles**: with ``use_map`` (the default), the corners of the faces of the
+   known map's obstacles near the robot that border free space, kept at a clearance
+   grown so that the faces themselves are kept off (``point_radius``); the known map
    has this step's scan in it already (a return marks the cell it hit, whose near
    face lies between the robot and the return), and it keeps what the scan cannot
    see now (behind a corner, outside the field of view). Without ``use_map``, the
-   scan's returns alone, as Fox et al. had them. A point is hit when the robot's
-   centre comes within robot radius + ``safety_margin`` of it.
+   scan's returns alone, as Fox et al. had them. A scan point is hit when the robot's
+   centre comes within robot radius + ``safety_margin`` of it, a face when it comes
+   that near the face.
 2. **Window** (:mod:`navlab.local.dwa.window`): ``v_samples x w_samples`` velocities of
    ``V_s ∩ V_d`` and the braking command.
 3. **Curves** (:mod:`navlab.local.dwa._kernels`, compiled): per candidate the
@@ -38,7 +40,13 @@ import numpy as np
 
 from navlab.local.base import Controller, Observation, PathCursor
 from navlab.local.dwa import critics
-from navlab.local.dwa._kernels import evaluate, evaluate_scored, face_points_m, score_window
+from navlab.local.dwa._kernels import (
+    corner_radius,
+    evaluate,
+    evaluate_scored,
+    face_points_m,
+    score_window,
+)
 from navlab.local.dwa.window import candidates
 from navlab.local.navfn import NavigationFunction
 from navlab.local.registry import register
@@ -121,15 +129,27 @@ class DWA(Controller):
             return np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
         f = obs.known.frame
         ci, cj = f.cell_of(obs.state.x, obs.state.y)
-        half = math.ceil((self.reach() + self.clearance_radius) / f.res) + 1
+        half = math.ceil((self.reach() + self.point_radius(obs)) / f.res) + 1
         xs, ys = face_points_m(np.ascontiguousarray(obs.known.grid.occupancy), ci, cj, half,
                                f.ox, f.oy, f.res)
         return xs, ys
 
     @property
     def clearance_radius(self) -> float:
-        """How close (m) the robot's centre may come to an obstacle point."""
+        """How close (m) the robot's centre may come to an obstacle (radius + margin)."""
         return self.robot.radius + self.params["safety_margin"]
+
+    def point_radius(self, obs: Observation) -> float:
+        """How close (m) the centre may come to this step's obstacle points.
+
+        With ``use_map`` the points are the corners of the known map's open faces, and
+        the clearance is grown to :func:`~navlab.local.dwa._kernels.corner_radius` so
+        that keeping it from the corners keeps :attr:`clearance_radius` from the faces
+        themselves; the scan's returns (without ``use_map``) are points as they are.
+        """
+        if self.params["use_map"]:
+            return corner_radius(self.clearance_radius, obs.known.frame.res)
+        return self.clearance_radius
 
     def reach(self) -> float:
         """How far along a curve obstacles matter (metres)."""
@@ -183,12 +203,12 @@ class DWA(Controller):
                                                        robot.max_omega))
             ev, sc, best = evaluate_scored(
                 cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
-                self.clearance_radius, p["clearance_cap"], gx, gy, p["goal_tolerance"], obs.dt,
+                self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"], obs.dt,
                 robot.max_speed, robot.max_accel, robot.max_alpha, tx, ty, want, self._weights,
                 nf_scale)
             return cands, ev, sc, int(best)
         ev = evaluate(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
-                      self.clearance_radius, p["clearance_cap"], gx, gy, p["goal_tolerance"])
+                      self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"])
         assert self._nf is not None
         ends = np.ascontiguousarray(ev[:, 1:3])
         nf_end = self._nf.values(obs.known, ends)
