@@ -38,6 +38,7 @@ from navlab.core.result import PlanResult, PlanStatus
 from navlab.planners import registry
 from navlab.planners.api import _split_options
 from navlab.planners.graph import _batch
+from navlab.planners.graph.space import Workspace
 
 __all__ = ["BatchResult", "Planner", "plan_many"]
 
@@ -88,6 +89,20 @@ class BatchResult:
     def __len__(self) -> int:
         return int(self.found.shape[0])
 
+    @classmethod
+    def _build(cls, **fields: Any) -> BatchResult:
+        """The constructor's result without the frozen dataclass's per-field setattr.
+
+        Every field but ``notes``, ``paths`` and ``compiled`` must be given.
+        """
+        obj = object.__new__(cls)
+        d = obj.__dict__
+        d["paths"] = None
+        d["compiled"] = False
+        d["notes"] = ()
+        d.update(fields)
+        return obj
+
     @property
     def queries_per_second(self) -> float:
         """Queries answered per second of wall time."""
@@ -107,6 +122,11 @@ class _Engine:
         self.ipar_paths = np.array([*ipar, 1], dtype=np.int64)
         self.meta = meta
         self.table = table
+        # the one-query entries' parameters (see _batch.IO_PAR, FO_PAR)
+        diag = float(graph.moves.diagonal_cost)
+        lead = [graph.wp] if kind == "jps" else [graph.wp, int(graph.has_cost)]
+        self.io_par = np.array([*lead, *ipar], dtype=np.int64)
+        self.fo_par = np.array([diag, *fpar], dtype=np.float64)
 
     def run(self, s: NDArray[np.int64], t: NDArray[np.int64], want_paths: bool) -> Any:
         """Run the padded-index queries ``s -> t`` in one compiled call (one workspace).
@@ -126,24 +146,58 @@ class _Engine:
         return out_i, out_f, cells[: int(qs[_batch.QS_CELLS])], offsets
 
     def run_one(self, si: int, ti: int) -> Any:
-        """One query, its path kept, on buffers kept with the workspace."""
-        with self.graph.workspaces(1) as (ws,):
-            b = ws.single
+        """One query, its path kept: ``(io, fo, cells)`` of the one-query entries.
+
+        The entries (``_batch.jps_one`` and kin) take the workspace's arrays and two
+        small parameter blocks kept with the workspace (``io``, ``fo``: see
+        :mod:`navlab.planners.graph._batch`), so a call passes few arguments and
+        allocates nothing here.
+        """
+        gr = self.graph
+        # the borrow of graph.workspaces(1), inlined (list.pop/append are atomic)
+        spare = gr._spare
+        try:
+            ws = spare.pop()
+        except IndexError:
+            ws = Workspace(gr.n)
+        try:
+            blocks = ws.single
+            if blocks is None:
+                blocks = ws.single = {}
+            b = blocks.get(self)
             if b is None:
-                b = ws.single = (
-                    np.empty(1, dtype=np.int64), np.empty(1, dtype=np.int64),
-                    np.empty((1, 5), dtype=np.int64), np.empty((1, 3), dtype=np.float64),
-                    np.zeros(2, dtype=np.int64), np.zeros(16, dtype=np.int64),
-                    np.zeros(_batch.QS_SIZE, dtype=np.int64))
-            s, t, out_i, out_f, offsets, ctr, qs = b
-            s[0] = si
-            t[0] = ti
-            qs[:] = 0
-            cells = self._drive(ws, s, t, self.ipar_paths, ctr, qs, out_i, out_f,
-                                np.empty((256, 2), dtype=np.int64), offsets)
-            return (int(out_i[0, 0]), int(out_i[0, 1]), int(out_i[0, 2]), int(out_i[0, 3]),
-                    float(out_f[0, 0]), float(out_f[0, 1]), float(out_f[0, 2]),
-                    cells[: int(qs[_batch.QS_CELLS])])
+                io = np.zeros(_batch.IO_SIZE, dtype=np.int64)
+                io[_batch.IO_PAR:_batch.IO_PAR + len(self.io_par)] = self.io_par
+                fo = np.zeros(_batch.FO_PAR + len(self.fo_par), dtype=np.float64)
+                fo[_batch.FO_PAR:] = self.fo_par
+                b = blocks[self] = (io, fo)
+            io, fo = b
+            io[0] = si  # _batch.IO_S, IO_T, IO_GEN, IO_CODE
+            io[1] = ti
+            io[2] = ws.gen
+            io[3] = -1
+            kind = self.kind
+            while True:
+                if kind == "jps":
+                    cells = _batch.jps_one(self.table, ws.g, ws.parent, ws.seen, ws.keys,
+                                           ws.vals, io, fo)
+                elif kind == "heap":
+                    cells = _batch.best_first_one(gr.mask, gr.cost, ws.g, ws.parent, ws.seen,
+                                                  ws.keys, ws.vals, ws.sec, ws.pos, io, fo)
+                else:
+                    heads, node, nxt = ws.buckets(64)
+                    cells = _batch.bucket_first_one(gr.mask, gr.cost, ws.g, ws.parent,
+                                                    ws.seen, heads, node, nxt, io, fo)
+                if io[3] == _batch.DONE:
+                    break
+                if kind == "bucket":
+                    ws.grow_buckets(int(io[_batch.IO_NEED]))
+                else:
+                    ws.grow_heap()
+            ws.gen = np.uint32(io[2])
+            return io, fo, cells
+        finally:
+            spare.append(ws)
 
     def _drive(self, ws: Any, s: Any, t: Any, ipar: Any, ctr: Any, qs: Any, out_i: Any,
                out_f: Any, cells: Any, offsets: Any) -> Any:
@@ -278,6 +332,10 @@ class Planner:
         Parameters and result as for :func:`navlab.plan`. With a budget or
         ``record`` the query runs through the planner's own (chunked) function.
         """
+        eng = self._engine
+        if (eng is not None and budget is None and max_expansions is None
+                and time_limit is None and not record):
+            return self._plan_compiled(eng, start, goal)
         if budget is None and (max_expansions is not None or time_limit is not None):
             budget = Budget(max_expansions=max_expansions, time_limit=time_limit)
         elif max_expansions is not None or time_limit is not None:
@@ -289,8 +347,15 @@ class Planner:
                 return self._prepare(problem) if budget is None and not record else \
                     self._generic(problem, budget, record)
             return self._generic(problem, budget, record)
+        return self._plan_compiled(eng, start, goal)
+
+    def _plan_compiled(self, eng: _Engine, start: Sequence[int], goal: Sequence[int]
+                       ) -> PlanResult:
+        """One query through the compiled one-query entry."""
         s, t, sc, gc = self._indices(start, goal)
-        code, expanded, generated, frontier, cost, length, time_ms, cells = eng.run_one(s, t)
+        io, fo, cells = eng.run_one(s, t)
+        _, _, _, _, code, expanded, generated, frontier = io[:_batch.IO_NEED].tolist()
+        cost, length, time_ms = fo[:_batch.FO_PAR].tolist()
         m = eng.meta
         if code == 0:  # _core.FOUND
             cells.setflags(write=False)
@@ -313,12 +378,16 @@ class Planner:
         try:
             sx, sy = start
             gx, gy = goal
-            ok = (type(sx) is int or isinstance(sx, np.integer)) and \
-                (type(sy) is int or isinstance(sy, np.integer)) and \
-                (type(gx) is int or isinstance(gx, np.integer)) and \
-                (type(gy) is int or isinstance(gy, np.integer)) and \
-                0 <= sx < w and 0 <= sy < h and 0 <= gx < w and 0 <= gy < h and \
-                not occ[sy, sx] and not occ[gy, gx]
+            if type(sx) is int and type(sy) is int and type(gx) is int and type(gy) is int:
+                ok = (0 <= sx < w and 0 <= sy < h and 0 <= gx < w and 0 <= gy < h
+                      and not occ[sy, sx] and not occ[gy, gx])
+            else:
+                ok = (type(sx) is int or isinstance(sx, np.integer)) and \
+                    (type(sy) is int or isinstance(sy, np.integer)) and \
+                    (type(gx) is int or isinstance(gx, np.integer)) and \
+                    (type(gy) is int or isinstance(gy, np.integer)) and \
+                    0 <= sx < w and 0 <= sy < h and 0 <= gx < w and 0 <= gy < h and \
+                    not occ[sy, sx] and not occ[gy, gx]
         except (TypeError, ValueError):
             ok = False
         if not ok:
@@ -361,8 +430,13 @@ class Planner:
             raise InvalidOption(f"starts and goals differ in length ({len(s_arr)} vs "
                                 f"{len(g_arr)})")
         n = len(s_arr)
-        self._check_endpoints(s_arr, StartInvalid)
-        self._check_endpoints(g_arr, GoalInvalid)
+        occ = self.grid.occupancy
+        s_idx = np.empty(n, dtype=np.int64)
+        t_idx = np.empty(n, dtype=np.int64)
+        if _batch.query_indices(occ, s_arr, s_idx) >= 0:
+            self._check_endpoints(s_arr, StartInvalid)
+        if _batch.query_indices(occ, g_arr, t_idx) >= 0:
+            self._check_endpoints(g_arr, GoalInvalid)
         if workers == 0:
             import os
 
@@ -376,9 +450,6 @@ class Planner:
         eng = self._engine
         if eng is None:
             return self._many_generic(s_arr, g_arr, paths, t_wall)
-        wp = self.grid.width + 2
-        s_idx = np.ascontiguousarray((s_arr[:, 1] + 1) * wp + s_arr[:, 0] + 1)
-        t_idx = np.ascontiguousarray((g_arr[:, 1] + 1) * wp + g_arr[:, 0] + 1)
         size = chunk or max(1, min(4096, -(-n // (4 * workers)) if workers > 1 else n))
         pieces = [(a, min(a + size, n)) for a in range(0, n, size)] or [(0, 0)]
 
@@ -391,8 +462,11 @@ class Planner:
                 outs = list(pool.map(run, pieces))
         else:
             outs = [run(p) for p in pieces]
-        out_i = np.concatenate([o[0] for o in outs])
-        out_f = np.concatenate([o[1] for o in outs])
+        if len(outs) == 1:
+            out_i, out_f = outs[0][0], outs[0][1]
+        else:
+            out_i = np.concatenate([o[0] for o in outs])
+            out_f = np.concatenate([o[1] for o in outs])
         path_list = None
         if paths:
             path_list = []
@@ -401,7 +475,7 @@ class Planner:
                     c = cells[offs[k]:offs[k + 1]]
                     c.setflags(write=False)
                     path_list.append(c)
-        return BatchResult(
+        return BatchResult._build(
             algorithm=self.spec.name, starts=s_arr, goals=g_arr, found=out_i[:, 0] == 0,
             cost=out_f[:, 0], length=out_f[:, 1], expanded=out_i[:, 1],
             generated=out_i[:, 2], max_frontier=out_i[:, 3], path_cells=out_i[:, 4],
@@ -452,6 +526,9 @@ class Planner:
 
 def _cells(value: ArrayLike, name: str) -> NDArray[np.int64]:
     """An (n, 2) int64 array of cells, or a clear error."""
+    if (type(value) is np.ndarray and value.dtype == np.int64 and value.ndim == 2
+            and value.shape[1] == 2 and value.flags.c_contiguous):
+        return value
     try:
         a = np.asarray(value)
     except (TypeError, ValueError):
@@ -500,5 +577,25 @@ def plan_many(grid: GridMap, starts: ArrayLike, goals: ArrayLike, algorithm: str
     >>> np.round(b.cost, 4).tolist(), b.found.tolist()
     ([6.8284, 4.0], [True, True])
     """
-    return Planner(grid, algorithm, **options).plan_many(starts, goals, paths=paths,
-                                                       workers=workers)
+    return _bound(grid, algorithm, options).plan_many(starts, goals, paths=paths,
+                                                    workers=workers)
+
+
+def _bound(grid: GridMap, algorithm: str, options: dict[str, Any]) -> Planner:
+    """The map's :class:`Planner` for ``algorithm`` and ``options``, kept with the map.
+
+    The map is immutable, so a planner bound to it stays valid; its options are keyed
+    by value and type (``1``, ``1.0`` and ``True`` hash alike). Unhashable options
+    get a new planner each call.
+    """
+    if not isinstance(grid, GridMap):
+        return Planner(grid, algorithm, **options)
+    try:
+        key: Any = ("planner", algorithm,
+                    frozenset((k, type(v), v) for k, v in options.items()))
+        p = grid._cache.get(key)
+    except TypeError:
+        return Planner(grid, algorithm, **options)
+    if p is None:
+        p = grid._cache[key] = Planner(grid, algorithm, **options)
+    return p

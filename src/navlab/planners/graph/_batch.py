@@ -352,3 +352,152 @@ def jps_batch(
             return GROW_CELLS
         qs[QS_NEXT] = q + 1
     return DONE
+
+
+# --------------------------------------------------------------------------------------
+# One query per call, for :meth:`navlab.Planner.plan`. numba's dispatch costs about
+# 0.2 us per argument and a microsecond per returned array, so these entries take the
+# workspace's arrays and two small parameter blocks, and return one array (the path):
+#
+# * ``io`` (int64): ``io[IO_S]``, ``io[IO_T]`` the padded start and goal, ``io[IO_GEN]``
+#   the workspace's stamp (updated), then the planner's integer parameters from
+#   ``IO_PAR`` on, and the driver's state (``ctr``, ``qs``: slots ``IO_CTR`` on);
+#   written back: ``io[IO_CODE]`` (``DONE``, or ``GROW_HEAP`` with ``io[IO_NEED]``:
+#   the caller grows the heap or buckets and calls again with ``io`` as it is, and
+#   the query resumes), ``io[IO_STATUS]``, ``io[IO_EXPANDED]``, ``io[IO_GENERATED]``,
+#   ``io[IO_FRONTIER]``. Set ``io[IO_CODE] = -1`` for a new query;
+# * ``fo`` (float64): the float parameters from ``FO_PAR`` on; written back: cost,
+#   length and time (ms) in ``fo[FO_COST]``, ``fo[FO_LENGTH]``, ``fo[FO_TIME]``.
+#
+# The search is the batch driver's (the same code, one query), so the answers are
+# those of :func:`jps_batch` / :func:`best_first_batch` / :func:`bucket_first_batch`.
+
+(IO_S, IO_T, IO_GEN, IO_CODE, IO_STATUS, IO_EXPANDED, IO_GENERATED, IO_FRONTIER,
+ IO_NEED) = range(9)
+IO_PAR = 9
+IO_CTR = 16
+IO_QS = IO_CTR + 16
+IO_SIZE = IO_QS + QS_SIZE
+FO_COST, FO_LENGTH, FO_TIME = range(3)
+FO_PAR = 3
+
+
+@njit(**_C)
+def _one_state(io: Any) -> Any:  # pragma: no cover - compiled
+    """The batch driver's arrays for the single query in ``io`` (its state: views)."""
+    starts = io[IO_S:IO_S + 1]
+    goals = io[IO_T:IO_T + 1]
+    qs = io[IO_QS:IO_QS + QS_SIZE]
+    if io[IO_CODE] != GROW_HEAP:  # a new query (else: resume the one under way)
+        qs[:] = 0
+        qs[QS_GEN] = io[IO_GEN]
+    return (starts, goals, io[IO_CTR:IO_QS], qs, np.empty((1, 5), dtype=np.int64),
+            np.empty((1, 3), dtype=np.float64), np.empty((64, 2), dtype=np.int64),
+            np.zeros(2, dtype=np.int64))
+
+
+@njit(**_C)
+def _one_done(code: int, io: Any, fo: Any, qs: Any, out_i: Any, out_f: Any,
+              cells: Any) -> Any:  # pragma: no cover - compiled
+    """Write the single query's answer into ``io`` / ``fo``; its cells (empty unless done)."""
+    io[IO_GEN] = qs[QS_GEN]
+    io[IO_CODE] = code
+    if code != DONE:
+        io[IO_NEED] = qs[QS_NEED]
+        return cells[:0]
+    io[IO_STATUS] = out_i[0, 0]
+    io[IO_EXPANDED] = out_i[0, 1]
+    io[IO_GENERATED] = out_i[0, 2]
+    io[IO_FRONTIER] = out_i[0, 3]
+    fo[FO_COST] = out_f[0, 0]
+    fo[FO_LENGTH] = out_f[0, 1]
+    fo[FO_TIME] = out_f[0, 2]
+    return cells[: qs[QS_CELLS]]
+
+
+@njit(**_C)
+def _grown(cells: Any, qs: Any) -> Any:  # pragma: no cover - compiled
+    need = qs[QS_NEED]
+    bigger = np.empty((max(2 * cells.shape[0], need), 2), dtype=np.int64)
+    bigger[: cells.shape[0]] = cells
+    return bigger
+
+
+@njit(**_C)
+def jps_one(table: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any, io: Any,
+            fo: Any) -> Any:  # pragma: no cover - compiled
+    """One JPS query (:func:`jps_batch`); ``io[IO_PAR:]`` = ``(wp, esc, lim, margin,
+    pruning)``, ``fo[FO_PAR:]`` = ``(diag, diag_k)``. Returns the path's cells."""
+    starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
+    wp = io[IO_PAR]
+    fpar = fo[FO_PAR + 1:FO_PAR + 2]
+    ipar = np.empty(5, dtype=np.int64)
+    ipar[:4] = io[IO_PAR + 1:IO_PAR + 5]
+    ipar[4] = 1
+    while True:
+        code = jps_batch(table, wp, fo[FO_PAR], starts, goals, g, parent, seen, keys, vals,
+                         fpar, ipar, ctr, qs, out_i, out_f, cells, offsets)
+        if code != GROW_CELLS:
+            return _one_done(code, io, fo, qs, out_i, out_f, cells)
+        cells = _grown(cells, qs)
+
+
+@njit(**_C)
+def best_first_one(mask: Any, cost: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any,
+                   sec: Any, pos: Any, io: Any, fo: Any) -> Any:  # pragma: no cover - compiled
+    """One best-first query (:func:`best_first_batch`); ``io[IO_PAR:]`` = ``(wp,
+    has_cost, hkind, tie)``, ``fo[FO_PAR:]`` = ``(diag, wg, wh, diag_k, tie_eps)``."""
+    starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
+    wp = io[IO_PAR]
+    has_cost = io[IO_PAR + 1] != 0
+    fpar = fo[FO_PAR + 1:FO_PAR + 5]
+    ipar = np.empty(3, dtype=np.int64)
+    ipar[:2] = io[IO_PAR + 2:IO_PAR + 4]
+    ipar[2] = 1
+    while True:
+        code = best_first_batch(mask, cost, has_cost, wp, fo[FO_PAR], starts, goals, g, parent,
+                                seen, keys, vals, sec, pos, fpar, ipar, ctr, qs, out_i, out_f,
+                                cells, offsets)
+        if code != GROW_CELLS:
+            return _one_done(code, io, fo, qs, out_i, out_f, cells)
+        cells = _grown(cells, qs)
+
+
+@njit(**_C)
+def bucket_first_one(mask: Any, cost: Any, g: Any, parent: Any, seen: Any, heads: Any,
+                     pool_node: Any, pool_next: Any, io: Any,
+                     fo: Any) -> Any:  # pragma: no cover - compiled
+    """One bucket-queue query (:func:`bucket_first_batch`); ``io[IO_PAR:]`` = ``(wp,
+    has_cost, hkind, margin)``, ``fo[FO_PAR:]`` = ``(diag, wg, wh, diag_k)``. A
+    ``GROW_HEAP`` answer asks for bucket heads to ``io[IO_NEED]`` and a doubled pool."""
+    starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
+    wp = io[IO_PAR]
+    has_cost = io[IO_PAR + 1] != 0
+    fpar = fo[FO_PAR + 1:FO_PAR + 4]
+    ipar = np.empty(3, dtype=np.int64)
+    ipar[:2] = io[IO_PAR + 2:IO_PAR + 4]
+    ipar[2] = 1
+    while True:
+        code = bucket_first_batch(mask, cost, has_cost, wp, fo[FO_PAR], starts, goals, g,
+                                  parent, seen, heads, pool_node, pool_next, fpar, ipar, ctr,
+                                  qs, out_i, out_f, cells, offsets)
+        if code != GROW_CELLS:
+            return _one_done(code, io, fo, qs, out_i, out_f, cells)
+        cells = _grown(cells, qs)
+
+
+@njit(**_C)
+def query_indices(occ: Any, cells: Any, idx: Any) -> int:  # pragma: no cover - compiled
+    """Padded indices of the cells ``(x, y)`` into ``idx``; the first bad query, or -1.
+
+    A query is bad when its cell is off the map or on an obstacle (``occ[y, x]``).
+    """
+    h, w = occ.shape
+    wp = w + 2
+    for i in range(cells.shape[0]):
+        x = cells[i, 0]
+        y = cells[i, 1]
+        if x < 0 or x >= w or y < 0 or y >= h or occ[y, x]:
+            return i
+        idx[i] = (y + 1) * wp + x + 1
+    return -1

@@ -69,8 +69,8 @@ class Workspace:
         self._heads: NDArray[np.int32] | None = None
         self._pool_node: NDArray[np.int32] | None = None
         self._pool_next: NDArray[np.int32] | None = None
-        #: the one-query buffers of :meth:`navlab.planners.bound.Planner.plan`
-        self.single: tuple[NDArray[Any], ...] | None = None
+        #: the one-query parameter blocks of :meth:`navlab.planners.bound.Planner.plan`, by engine
+        self.single: dict[Any, tuple[NDArray[Any], ...]] | None = None
 
     def buckets(
         self, nheads: int
