@@ -122,11 +122,23 @@ class _Engine:
         self.ipar_paths = np.array([*ipar, 1], dtype=np.int64)
         self.meta = meta
         self.table = table
+        self._template: dict[str, Any] | None = None
         # the one-query entries' parameters (see _batch.IO_PAR, FO_PAR)
         diag = float(graph.moves.diagonal_cost)
         lead = [graph.wp] if kind == "jps" else [graph.wp, int(graph.has_cost)]
         self.io_par = np.array([*lead, *ipar], dtype=np.int64)
         self.fo_par = np.array([diag, *fpar], dtype=np.float64)
+
+    def template(self, algorithm: str) -> dict[str, Any]:
+        """The fields of this engine's :class:`PlanResult` that are the same every query."""
+        t = self._template
+        if t is None:
+            m = self.meta
+            t = self._template = PlanResult._build(
+                algorithm=algorithm, status=PlanStatus.NO_PATH, start=(0, 0), goal=(0, 0),
+                options=dict(m["options"]), heuristic_admissible=m["heuristic_admissible"],
+                optimal=m["optimal"], notes=m["notes"]).__dict__
+        return t
 
     def run(self, s: NDArray[np.int64], t: NDArray[np.int64], want_paths: bool) -> Any:
         """Run the padded-index queries ``s -> t`` in one compiled call (one workspace).
@@ -356,20 +368,27 @@ class Planner:
         io, fo, cells = eng.run_one(s, t)
         _, _, _, _, code, expanded, generated, frontier = io[:_batch.IO_NEED].tolist()
         cost, length, time_ms = fo[:_batch.FO_PAR].tolist()
-        m = eng.meta
+        # PlanResult._build's result, from a template of the fields that never change
+        # (a dict update is cheaper than a call with sixteen keywords)
+        r = object.__new__(PlanResult)
+        d = r.__dict__
+        d.update(eng.template(self.spec.name))
+        d["options"] = dict(d["options"])
+        d["start"] = sc
+        d["goal"] = gc
+        d["expanded"] = expanded
+        d["generated"] = generated
+        d["max_frontier"] = frontier
+        d["time_ms"] = time_ms
         if code == 0:  # _core.FOUND
             cells.setflags(write=False)
-            return PlanResult._build(
-                algorithm=self.spec.name, status=PlanStatus.FOUND, start=sc, goal=gc,
-                path=cells, cost=cost, length=length, expanded=expanded, generated=generated,
-                max_frontier=frontier, time_ms=time_ms, options=dict(m["options"]),
-                heuristic_admissible=m["heuristic_admissible"], optimal=m["optimal"],
-                notes=m["notes"])
-        return PlanResult._build(
-            algorithm=self.spec.name, status=PlanStatus.NO_PATH, start=sc, goal=gc,
-            expanded=expanded, generated=generated, max_frontier=frontier, time_ms=time_ms,
-            options=dict(m["options"]), heuristic_admissible=m["heuristic_admissible"],
-            optimal=m["optimal"], notes=m["notes"])
+            d["status"] = PlanStatus.FOUND
+            d["path"] = cells
+            d["cost"] = cost
+            d["length"] = length
+        else:
+            d["status"] = PlanStatus.NO_PATH
+        return r
 
     def _indices(self, start: Sequence[int], goal: Sequence[int]) -> tuple[int, int, Any, Any]:
         """Padded indices of valid endpoints (the errors are Problem's own)."""

@@ -416,7 +416,29 @@ def jps_search(
             status = GROW
             break
         cur = hvals[0]
-        n = heap_pop(hkeys, hvals, n)
+        n -= 1  # heap_pop, by hand (inlined helpers would count references to the arrays)
+        _key = hkeys[n]
+        _val = hvals[n]
+        _i = 0
+        while True:
+            _c = 4 * _i + 1
+            if _c >= n:
+                break
+            _best = _c
+            _bk = hkeys[_c]
+            _end = _c + 4 if _c + 4 <= n else n
+            for _j in range(_c + 1, _end):
+                if hkeys[_j] < _bk:
+                    _bk = hkeys[_j]
+                    _best = _j
+            if _bk >= _key:
+                break
+            hkeys[_i] = _bk
+            hvals[_i] = hvals[_best]
+            _i = _best
+        if n > 0:
+            hkeys[_i] = _key
+            hvals[_i] = _val
         if seen[cur] == closed:
             continue
         seen[cur] = closed
@@ -476,15 +498,35 @@ def jps_search(
                 jp, dist = _straight(table, cur, r, c, k, step, esc, lim, goal, goal_r, goal_c)
                 if jp < 0:
                     continue
-                n, new = _relax(jp, r + dist * dk_r, c + dist * dk_c, gcur + dist, cur, g,
-                                parent, seen, gen, closed, hkeys, hvals, n, goal_r, goal_c,
-                                diag_k)
-                if new:
-                    generated += 1
-                    if new == 2:
-                        n_open += 1
-                        if n_open > peak:
-                            peak = n_open
+                _jp = jp
+                _s = seen[_jp]
+                if _s != closed:
+                    _ng = gcur + dist
+                    if _s != gen or _ng < g[_jp]:
+                        if _s != gen:
+                            seen[_jp] = gen
+                            n_open += 1
+                            if n_open > peak:
+                                peak = n_open
+                        g[_jp] = _ng
+                        parent[_jp] = cur
+                        _jr = r + dist * dk_r
+                        _jc = c + dist * dk_c
+                        _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                        _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                        _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                        _i = n  # heap_push, by hand
+                        while _i > 0:
+                            _p = (_i - 1) >> 2
+                            if hkeys[_p] <= _key:
+                                break
+                            hkeys[_i] = hkeys[_p]
+                            hvals[_i] = hvals[_p]
+                            _i = _p
+                        hkeys[_i] = _key
+                        hvals[_i] = _jp
+                        n += 1
+                        generated += 1
                 continue
             gr = (goal_r - r) * dk_r  # goal offsets along the direction (> 0: ahead)
             gc = (goal_c - c) * dk_c
@@ -505,15 +547,35 @@ def jps_search(
                     dist = d
                 if jp < 0:
                     continue
-                n, new = _relax(jp, r + dist * dk_r, c + dist * dk_c, gcur + diag * dist, cur,
-                                g, parent, seen, gen, closed, hkeys, hvals, n, goal_r, goal_c,
-                                diag_k)
-                if new:
-                    generated += 1
-                    if new == 2:
-                        n_open += 1
-                        if n_open > peak:
-                            peak = n_open
+                _jp = jp
+                _s = seen[_jp]
+                if _s != closed:
+                    _ng = gcur + diag * dist
+                    if _s != gen or _ng < g[_jp]:
+                        if _s != gen:
+                            seen[_jp] = gen
+                            n_open += 1
+                            if n_open > peak:
+                                peak = n_open
+                        g[_jp] = _ng
+                        parent[_jp] = cur
+                        _jr = r + dist * dk_r
+                        _jc = c + dist * dk_c
+                        _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                        _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                        _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                        _i = n  # heap_push, by hand
+                        while _i > 0:
+                            _p = (_i - 1) >> 2
+                            if hkeys[_p] <= _key:
+                                break
+                            hkeys[_i] = hkeys[_p]
+                            hvals[_i] = hvals[_p]
+                            _i = _p
+                        hkeys[_i] = _key
+                        hvals[_i] = _jp
+                        n += 1
+                        generated += 1
                 continue
             # pruning: walk the diagonal from one intermediate point to the next
             steps = 0
@@ -542,15 +604,35 @@ def jps_search(
                         if q == goal:
                             jp = goal
                     if jp >= 0:
-                        n, new = _relax(jp, goal_r, goal_c, gcur + diag * tgt + dist, cur, g,
-                                        parent, seen, gen, closed, hkeys, hvals, n, goal_r,
-                                        goal_c, diag_k)
-                        if new:
-                            generated += 1
-                            if new == 2:
-                                n_open += 1
-                                if n_open > peak:
-                                    peak = n_open
+                        _jp = jp
+                        _s = seen[_jp]
+                        if _s != closed:
+                            _ng = gcur + diag * tgt + dist
+                            if _s != gen or _ng < g[_jp]:
+                                if _s != gen:
+                                    seen[_jp] = gen
+                                    n_open += 1
+                                    if n_open > peak:
+                                        peak = n_open
+                                g[_jp] = _ng
+                                parent[_jp] = cur
+                                _jr = goal_r
+                                _jc = goal_c
+                                _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                                _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                                _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                                _i = n  # heap_push, by hand
+                                while _i > 0:
+                                    _p = (_i - 1) >> 2
+                                    if hkeys[_p] <= _key:
+                                        break
+                                    hkeys[_i] = hkeys[_p]
+                                    hvals[_i] = hvals[_p]
+                                    _i = _p
+                                hkeys[_i] = _key
+                                hvals[_i] = _jp
+                                n += 1
+                                generated += 1
                     if gr == gc:
                         break  # nothing beyond the goal on this diagonal is needed
                 if d <= 0:
@@ -558,14 +640,35 @@ def jps_search(
                 steps += d
                 y += d * step
                 if y == goal:
-                    n, new = _relax(y, goal_r, goal_c, gcur + diag * steps, cur, g, parent,
-                                    seen, gen, closed, hkeys, hvals, n, goal_r, goal_c, diag_k)
-                    if new:
-                        generated += 1
-                        if new == 2:
-                            n_open += 1
-                            if n_open > peak:
-                                peak = n_open
+                    _jp = y
+                    _s = seen[_jp]
+                    if _s != closed:
+                        _ng = gcur + diag * steps
+                        if _s != gen or _ng < g[_jp]:
+                            if _s != gen:
+                                seen[_jp] = gen
+                                n_open += 1
+                                if n_open > peak:
+                                    peak = n_open
+                            g[_jp] = _ng
+                            parent[_jp] = cur
+                            _jr = goal_r
+                            _jc = goal_c
+                            _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                            _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                            _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                            _i = n  # heap_push, by hand
+                            while _i > 0:
+                                _p = (_i - 1) >> 2
+                                if hkeys[_p] <= _key:
+                                    break
+                                hkeys[_i] = hkeys[_p]
+                                hvals[_i] = hvals[_p]
+                                _i = _p
+                            hkeys[_i] = _key
+                            hvals[_i] = _jp
+                            n += 1
+                            generated += 1
                     break
                 yr = r + steps * dk_r
                 yc = c + steps * dk_c
@@ -580,14 +683,35 @@ def jps_search(
                         qr, qc = yr, yc + dist * dk_c
                     else:
                         qr, qc = yr + dist * dk_r, yc
-                    n, new = _relax(q, qr, qc, gy + dist, cur, g, parent, seen, gen, closed,
-                                    hkeys, hvals, n, goal_r, goal_c, diag_k)
-                    if new:
-                        generated += 1
-                        if new == 2:
-                            n_open += 1
-                            if n_open > peak:
-                                peak = n_open
+                    _jp = q
+                    _s = seen[_jp]
+                    if _s != closed:
+                        _ng = gy + dist
+                        if _s != gen or _ng < g[_jp]:
+                            if _s != gen:
+                                seen[_jp] = gen
+                                n_open += 1
+                                if n_open > peak:
+                                    peak = n_open
+                            g[_jp] = _ng
+                            parent[_jp] = cur
+                            _jr = qr
+                            _jc = qc
+                            _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                            _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                            _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                            _i = n  # heap_push, by hand
+                            while _i > 0:
+                                _p = (_i - 1) >> 2
+                                if hkeys[_p] <= _key:
+                                    break
+                                hkeys[_i] = hkeys[_p]
+                                hvals[_i] = hvals[_p]
+                                _i = _p
+                            hkeys[_i] = _key
+                            hvals[_i] = _jp
+                            n += 1
+                            generated += 1
     ctr[0] = n
     ctr[1] = expanded
     ctr[2] = generated
