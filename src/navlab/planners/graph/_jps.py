@@ -309,13 +309,16 @@ def jump_table_compact(mask, free, wp, table, lim, esc):  # pragma: no cover - c
             table[x, k] = v if -lim <= v <= lim else esc
 
 
-@njit(**_I)
-def _jump(table, x, k, step, esc, lim):  # pragma: no cover - compiled
-    """The exact table entry of ``x`` in direction ``k``, resolving escape codes."""
-    v = np.int64(table[x, k])
-    if v != esc:
-        return v
+@njit(**_C)
+def _jump_long(table, x, k, step, esc, lim):  # pragma: no cover - compiled
+    """The exact entry of ``x`` in direction ``k`` where the table holds the escape code.
+
+    ``lim`` steps on, the entry is ``lim`` smaller in magnitude: read on ``lim``
+    cells at a time until the code ends. Out of line (it is rare): the kernel reads
+    the table itself and calls this only for ``esc``.
+    """
     total = np.int64(0)
+    v = np.int64(esc)
     while v == esc:
         total += lim
         x += lim * step
@@ -324,13 +327,23 @@ def _jump(table, x, k, step, esc, lim):  # pragma: no cover - compiled
 
 
 @njit(**_I)
-def _straight(table, y, yr, yc, ks, step, esc, lim, goal, goal_r, goal_c):  # pragma: no cover
+def _jump(table, x, k, step, esc, lim):  # pragma: no cover - compiled
+    """The exact table entry of ``x`` in direction ``k``, resolving escape codes."""
+    v = np.int64(table[x, k])
+    if v != esc:
+        return v
+    return _jump_long(table, x, k, step, esc, lim)
+
+
+@njit(**_I)
+def _straight(e, y, yr, yc, ks, step, goal, goal_r, goal_c):  # pragma: no cover - compiled
     """The successor of a straight jump from ``y`` along ``ks``: ``(node, steps)``.
 
-    The goal when it lies on the line within reach, else the table's jump point;
-    ``(-1, 0)`` when there is neither.
+    ``e`` is the exact table entry of ``y`` along ``ks`` (:func:`_jump`). The goal
+    when it lies on the line within reach, else the table's jump point; ``(-1, 0)``
+    when there is neither. Scalars only: an inlined helper that takes an array costs
+    an atomic reference-count pair per call.
     """
-    e = _jump(table, y, ks, step, esc, lim)
     reach = e if e > 0 else -e
     if reach == 0:
         return -1, 0
@@ -495,7 +508,10 @@ def jps_search(
             dk_c = DC[k]
             step = dk_r * o2 + dk_c * o0
             if k < 4:
-                jp, dist = _straight(table, cur, r, c, k, step, esc, lim, goal, goal_r, goal_c)
+                _e = np.int64(table[cur, k])
+                if _e == esc:
+                    _e = _jump_long(table, cur, k, step, esc, lim)
+                jp, dist = _straight(_e, cur, r, c, k, step, goal, goal_r, goal_c)
                 if jp < 0:
                     continue
                 _jp = jp
@@ -536,7 +552,9 @@ def jps_search(
             sh = dk_c * o0
             sv = dk_r * o2
             if not prune:
-                d = _jump(table, cur, k, step, esc, lim)
+                d = np.int64(table[cur, k])
+                if d == esc:
+                    d = _jump_long(table, cur, k, step, esc, lim)
                 reach = d if d > 0 else -d
                 jp = -1
                 if 0 < tgt <= reach:
@@ -581,7 +599,9 @@ def jps_search(
             steps = 0
             y = cur
             while True:
-                d = _jump(table, y, k, step, esc, lim)
+                d = np.int64(table[y, k])
+                if d == esc:
+                    d = _jump_long(table, y, k, step, esc, lim)
                 run = d if d > 0 else -d
                 if run == 0:
                     break
@@ -596,11 +616,15 @@ def jps_search(
                         tr = r + tgt * dk_r
                         tc = c + tgt * dk_c
                         if gr < gc:
-                            q, dist = _straight(table, t, tr, tc, kh, sh, esc, lim,
-                                                goal, goal_r, goal_c)
+                            _e = np.int64(table[t, kh])
+                            if _e == esc:
+                                _e = _jump_long(table, t, kh, sh, esc, lim)
+                            q, dist = _straight(_e, t, tr, tc, kh, sh, goal, goal_r, goal_c)
                         else:
-                            q, dist = _straight(table, t, tr, tc, kv, sv, esc, lim,
-                                                goal, goal_r, goal_c)
+                            _e = np.int64(table[t, kv])
+                            if _e == esc:
+                                _e = _jump_long(table, t, kv, sv, esc, lim)
+                            q, dist = _straight(_e, t, tr, tc, kv, sv, goal, goal_r, goal_c)
                         if q == goal:
                             jp = goal
                     if jp >= 0:
@@ -675,8 +699,10 @@ def jps_search(
                 gy = gcur + diag * steps
                 for ks in (kh, kv):
                     ss = sh if ks == kh else sv
-                    q, dist = _straight(table, y, yr, yc, ks, ss, esc, lim,
-                                        goal, goal_r, goal_c)
+                    _e = np.int64(table[y, ks])
+                    if _e == esc:
+                        _e = _jump_long(table, y, ks, ss, esc, lim)
+                    q, dist = _straight(_e, y, yr, yc, ks, ss, goal, goal_r, goal_c)
                     if q < 0:
                         continue
                     if ks == kh:
