@@ -426,8 +426,11 @@ def _grown(cells: Any, qs: Any) -> Any:  # pragma: no cover - compiled
 @njit(**_C)
 def jps_one(table: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any, io: Any,
             fo: Any) -> Any:  # pragma: no cover - compiled
-    """One JPS query (:func:`jps_batch`); ``io[IO_PAR:]`` = ``(wp, esc, lim, margin,
-    pruning)``, ``fo[FO_PAR:]`` = ``(diag, diag_k)``. Returns the path's cells."""
+    """One JPS query (:func:`jps_batch`); returns the path's cells.
+
+    ``io[IO_PAR:]`` = ``(wp, esc, lim, margin, pruning)``, ``fo[FO_PAR:]`` =
+    ``(diag, diag_k)``.
+    """
     starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
     wp = io[IO_PAR]
     fpar = fo[FO_PAR + 1:FO_PAR + 2]
@@ -445,8 +448,11 @@ def jps_one(table: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any, io
 @njit(**_C)
 def best_first_one(mask: Any, cost: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any,
                    sec: Any, pos: Any, io: Any, fo: Any) -> Any:  # pragma: no cover - compiled
-    """One best-first query (:func:`best_first_batch`); ``io[IO_PAR:]`` = ``(wp,
-    has_cost, hkind, tie)``, ``fo[FO_PAR:]`` = ``(diag, wg, wh, diag_k, tie_eps)``."""
+    """One best-first query (:func:`best_first_batch`); returns the path's cells.
+
+    ``io[IO_PAR:]`` = ``(wp, has_cost, hkind, tie)``, ``fo[FO_PAR:]`` = ``(diag, wg,
+    wh, diag_k, tie_eps)``.
+    """
     starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
     wp = io[IO_PAR]
     has_cost = io[IO_PAR + 1] != 0
@@ -467,9 +473,12 @@ def best_first_one(mask: Any, cost: Any, g: Any, parent: Any, seen: Any, keys: A
 def bucket_first_one(mask: Any, cost: Any, g: Any, parent: Any, seen: Any, heads: Any,
                      pool_node: Any, pool_next: Any, io: Any,
                      fo: Any) -> Any:  # pragma: no cover - compiled
-    """One bucket-queue query (:func:`bucket_first_batch`); ``io[IO_PAR:]`` = ``(wp,
-    has_cost, hkind, margin)``, ``fo[FO_PAR:]`` = ``(diag, wg, wh, diag_k)``. A
-    ``GROW_HEAP`` answer asks for bucket heads to ``io[IO_NEED]`` and a doubled pool."""
+    """One bucket-queue query (:func:`bucket_first_batch`); returns the path's cells.
+
+    ``io[IO_PAR:]`` = ``(wp, has_cost, hkind, margin)``, ``fo[FO_PAR:]`` = ``(diag,
+    wg, wh, diag_k)``. A ``GROW_HEAP`` answer asks for bucket heads to
+    ``io[IO_NEED]`` and a doubled pool.
+    """
     starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
     wp = io[IO_PAR]
     has_cost = io[IO_PAR + 1] != 0
