@@ -137,7 +137,8 @@ def main() -> int:
         for alg in ("astar", "jps"):
             plan(grid, *q[0], alg)  # compile / load, build the map's tables
             p = Planner(grid, alg)
-            p.plan(*q[0])
+            p.plan(*q[0])  # answered the planner's own way; sets up the compiled entry
+            p.plan(*q[0])  # loads the compiled one-query entry (outside the timing)
             plan_many(grid, S[:2], G[:2], alg)
             row[f"{alg}_plan_ms"] = per_call(lambda s, g, a=alg, m=grid: plan(m, s, g, a), q,
                                              args.repeat)
