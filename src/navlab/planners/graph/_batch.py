@@ -151,6 +151,18 @@ def _finish(q: int, ctr: Any, parent: Any, t: int, wp: int, diag: float, cost: A
     status = qs[QS_STATUS]
     n_cells = qs[QS_CELLS]
     if status == FOUND:
+        if want_paths:  # room for the path? (counted first: a retry costs only this walk)
+            if segments:
+                k = _jps_kernels.jps_path_length(parent, t, wp)
+            else:
+                k = 0
+                x = t
+                while x >= 0:
+                    k += 1
+                    x = parent[x]
+            if n_cells + k > cells.shape[0]:
+                qs[QS_NEED] = n_cells + k
+                return False
         if segments:  # JPS's links: diagonal-then-straight, filled by its own rule
             idx = np.empty(_jps_kernels.jps_path_length(parent, t, wp), dtype=np.int64)
             _jps_kernels.jps_fill(parent, t, wp, idx)
@@ -392,7 +404,7 @@ def _one_state(io: Any) -> Any:  # pragma: no cover - compiled
         qs[:] = 0
         qs[QS_GEN] = io[IO_GEN]
     return (starts, goals, io[IO_CTR:IO_QS], qs, np.empty((1, 5), dtype=np.int64),
-            np.empty((1, 3), dtype=np.float64), np.empty((64, 2), dtype=np.int64),
+            np.empty((1, 3), dtype=np.float64), np.empty((256, 2), dtype=np.int64),
             np.zeros(2, dtype=np.int64))
 
 
