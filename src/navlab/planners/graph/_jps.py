@@ -267,7 +267,7 @@ def jps(
 # code ``esc`` (-128 for int8). The recurrence of the table (each entry is its
 # neighbour's one step further on, plus or minus one) makes the escape cheap to
 # resolve: ``lim`` steps on, the entry is ``lim`` smaller in magnitude, so a long jump
-# reads one more entry per ``lim`` cells (:func:`_jump`) and needs no side table.
+# reads one more entry per ``lim`` cells (:func:`_jump_long`) and needs no side table.
 
 
 @njit(**_C)
@@ -327,22 +327,13 @@ def _jump_long(table, x, k, step, esc, lim):  # pragma: no cover - compiled
 
 
 @njit(**_I)
-def _jump(table, x, k, step, esc, lim):  # pragma: no cover - compiled
-    """The exact table entry of ``x`` in direction ``k``, resolving escape codes."""
-    v = np.int64(table[x, k])
-    if v != esc:
-        return v
-    return _jump_long(table, x, k, step, esc, lim)
-
-
-@njit(**_I)
 def _straight(e, y, yr, yc, ks, step, goal, goal_r, goal_c):  # pragma: no cover - compiled
     """The successor of a straight jump from ``y`` along ``ks``: ``(node, steps)``.
 
-    ``e`` is the exact table entry of ``y`` along ``ks`` (:func:`_jump`). The goal
-    when it lies on the line within reach, else the table's jump point; ``(-1, 0)``
-    when there is neither. Scalars only: an inlined helper that takes an array costs
-    an atomic reference-count pair per call.
+    ``e`` is the exact table entry of ``y`` along ``ks`` (an escape code resolved by
+    :func:`_jump_long`). The goal when it lies on the line within reach, else the
+    table's jump point; ``(-1, 0)`` when there is neither. Scalars only: an inlined
+    helper that takes an array costs an atomic reference-count pair per call.
     """
     reach = e if e > 0 else -e
     if reach == 0:
@@ -359,30 +350,6 @@ def _straight(e, y, yr, yc, ks, step, goal, goal_r, goal_c):  # pragma: no cover
     if e > 0:
         return y + e * step, e
     return -1, 0
-
-
-@njit(**_I)
-def _relax(jp, jr, jc, ng, cur, g, parent, seen, gen, closed, hkeys, hvals, n, goal_r, goal_c,
-           diag_k):  # pragma: no cover - compiled
-    """Offer ``jp`` (row ``jr``, column ``jc``) at cost ``ng`` via ``cur``.
-
-    Returns ``(heap size, 0 none / 1 better / 2 new)``.
-    """
-    s = seen[jp]
-    if s == closed:
-        return n, 0
-    new = 2
-    if s == gen:
-        if ng >= g[jp]:
-            return n, 0
-        new = 1
-    else:
-        seen[jp] = gen
-    g[jp] = ng
-    parent[jp] = cur
-    hr = jr - goal_r if jr > goal_r else goal_r - jr
-    hc = jc - goal_c if jc > goal_c else goal_c - jc
-    return heap_push(hkeys, hvals, n, ng + heuristic(3, hr, hc, diag_k), jp), new
 
 
 @njit(**_C)
