@@ -267,7 +267,7 @@ def jps(
 # code ``esc`` (-128 for int8). The recurrence of the table (each entry is its
 # neighbour's one step further on, plus or minus one) makes the escape cheap to
 # resolve: ``lim`` steps on, the entry is ``lim`` smaller in magnitude, so a long jump
-# reads one more entry per ``lim`` cells (:func:`_jump`) and needs no side table.
+# reads one more entry per ``lim`` cells (:func:`_jump_long`) and needs no side table.
 
 
 @njit(**_C)
@@ -309,13 +309,16 @@ def jump_table_compact(mask, free, wp, table, lim, esc):  # pragma: no cover - c
             table[x, k] = v if -lim <= v <= lim else esc
 
 
-@njit(**_I)
-def _jump(table, x, k, step, esc, lim):  # pragma: no cover - compiled
-    """The exact table entry of ``x`` in direction ``k``, resolving escape codes."""
-    v = np.int64(table[x, k])
-    if v != esc:
-        return v
+@njit(**_C)
+def _jump_long(table, x, k, step, esc, lim):  # pragma: no cover - compiled
+    """The exact entry of ``x`` in direction ``k`` where the table holds the escape code.
+
+    ``lim`` steps on, the entry is ``lim`` smaller in magnitude: read on ``lim``
+    cells at a time until the code ends. Out of line (it is rare): the kernel reads
+    the table itself and calls this only for ``esc``.
+    """
     total = np.int64(0)
+    v = np.int64(esc)
     while v == esc:
         total += lim
         x += lim * step
@@ -324,13 +327,14 @@ def _jump(table, x, k, step, esc, lim):  # pragma: no cover - compiled
 
 
 @njit(**_I)
-def _straight(table, y, yr, yc, ks, step, esc, lim, goal, goal_r, goal_c):  # pragma: no cover
+def _straight(e, y, yr, yc, ks, step, goal, goal_r, goal_c):  # pragma: no cover - compiled
     """The successor of a straight jump from ``y`` along ``ks``: ``(node, steps)``.
 
-    The goal when it lies on the line within reach, else the table's jump point;
-    ``(-1, 0)`` when there is neither.
+    ``e`` is the exact table entry of ``y`` along ``ks`` (an escape code resolved by
+    :func:`_jump_long`). The goal when it lies on the line within reach, else the
+    table's jump point; ``(-1, 0)`` when there is neither. Scalars only: an inlined
+    helper that takes an array costs an atomic reference-count pair per call.
     """
-    e = _jump(table, y, ks, step, esc, lim)
     reach = e if e > 0 else -e
     if reach == 0:
         return -1, 0
@@ -346,30 +350,6 @@ def _straight(table, y, yr, yc, ks, step, esc, lim, goal, goal_r, goal_c):  # pr
     if e > 0:
         return y + e * step, e
     return -1, 0
-
-
-@njit(**_I)
-def _relax(jp, jr, jc, ng, cur, g, parent, seen, gen, closed, hkeys, hvals, n, goal_r, goal_c,
-           diag_k):  # pragma: no cover - compiled
-    """Offer ``jp`` (row ``jr``, column ``jc``) at cost ``ng`` via ``cur``.
-
-    Returns ``(heap size, 0 none / 1 better / 2 new)``.
-    """
-    s = seen[jp]
-    if s == closed:
-        return n, 0
-    new = 2
-    if s == gen:
-        if ng >= g[jp]:
-            return n, 0
-        new = 1
-    else:
-        seen[jp] = gen
-    g[jp] = ng
-    parent[jp] = cur
-    hr = jr - goal_r if jr > goal_r else goal_r - jr
-    hc = jc - goal_c if jc > goal_c else goal_c - jc
-    return heap_push(hkeys, hvals, n, ng + heuristic(3, hr, hc, diag_k), jp), new
 
 
 @njit(**_C)
@@ -416,7 +396,29 @@ def jps_search(
             status = GROW
             break
         cur = hvals[0]
-        n = heap_pop(hkeys, hvals, n)
+        n -= 1  # heap_pop, by hand (inlined helpers would count references to the arrays)
+        _key = hkeys[n]
+        _val = hvals[n]
+        _i = 0
+        while True:
+            _c = 4 * _i + 1
+            if _c >= n:
+                break
+            _best = _c
+            _bk = hkeys[_c]
+            _end = _c + 4 if _c + 4 <= n else n
+            for _j in range(_c + 1, _end):
+                if hkeys[_j] < _bk:
+                    _bk = hkeys[_j]
+                    _best = _j
+            if _bk >= _key:
+                break
+            hkeys[_i] = _bk
+            hvals[_i] = hvals[_best]
+            _i = _best
+        if n > 0:
+            hkeys[_i] = _key
+            hvals[_i] = _val
         if seen[cur] == closed:
             continue
         seen[cur] = closed
@@ -473,18 +475,41 @@ def jps_search(
             dk_c = DC[k]
             step = dk_r * o2 + dk_c * o0
             if k < 4:
-                jp, dist = _straight(table, cur, r, c, k, step, esc, lim, goal, goal_r, goal_c)
+                _e = np.int64(table[cur, k])
+                if _e == esc:
+                    _e = _jump_long(table, cur, k, step, esc, lim)
+                jp, dist = _straight(_e, cur, r, c, k, step, goal, goal_r, goal_c)
                 if jp < 0:
                     continue
-                n, new = _relax(jp, r + dist * dk_r, c + dist * dk_c, gcur + dist, cur, g,
-                                parent, seen, gen, closed, hkeys, hvals, n, goal_r, goal_c,
-                                diag_k)
-                if new:
-                    generated += 1
-                    if new == 2:
-                        n_open += 1
-                        if n_open > peak:
-                            peak = n_open
+                _jp = jp
+                _s = seen[_jp]
+                if _s != closed:
+                    _ng = gcur + dist
+                    if _s != gen or _ng < g[_jp]:
+                        if _s != gen:
+                            seen[_jp] = gen
+                            n_open += 1
+                            if n_open > peak:
+                                peak = n_open
+                        g[_jp] = _ng
+                        parent[_jp] = cur
+                        _jr = r + dist * dk_r
+                        _jc = c + dist * dk_c
+                        _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                        _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                        _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                        _i = n  # heap_push, by hand
+                        while _i > 0:
+                            _p = (_i - 1) >> 2
+                            if hkeys[_p] <= _key:
+                                break
+                            hkeys[_i] = hkeys[_p]
+                            hvals[_i] = hvals[_p]
+                            _i = _p
+                        hkeys[_i] = _key
+                        hvals[_i] = _jp
+                        n += 1
+                        generated += 1
                 continue
             gr = (goal_r - r) * dk_r  # goal offsets along the direction (> 0: ahead)
             gc = (goal_c - c) * dk_c
@@ -494,7 +519,9 @@ def jps_search(
             sh = dk_c * o0
             sv = dk_r * o2
             if not prune:
-                d = _jump(table, cur, k, step, esc, lim)
+                d = np.int64(table[cur, k])
+                if d == esc:
+                    d = _jump_long(table, cur, k, step, esc, lim)
                 reach = d if d > 0 else -d
                 jp = -1
                 if 0 < tgt <= reach:
@@ -505,21 +532,43 @@ def jps_search(
                     dist = d
                 if jp < 0:
                     continue
-                n, new = _relax(jp, r + dist * dk_r, c + dist * dk_c, gcur + diag * dist, cur,
-                                g, parent, seen, gen, closed, hkeys, hvals, n, goal_r, goal_c,
-                                diag_k)
-                if new:
-                    generated += 1
-                    if new == 2:
-                        n_open += 1
-                        if n_open > peak:
-                            peak = n_open
+                _jp = jp
+                _s = seen[_jp]
+                if _s != closed:
+                    _ng = gcur + diag * dist
+                    if _s != gen or _ng < g[_jp]:
+                        if _s != gen:
+                            seen[_jp] = gen
+                            n_open += 1
+                            if n_open > peak:
+                                peak = n_open
+                        g[_jp] = _ng
+                        parent[_jp] = cur
+                        _jr = r + dist * dk_r
+                        _jc = c + dist * dk_c
+                        _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                        _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                        _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                        _i = n  # heap_push, by hand
+                        while _i > 0:
+                            _p = (_i - 1) >> 2
+                            if hkeys[_p] <= _key:
+                                break
+                            hkeys[_i] = hkeys[_p]
+                            hvals[_i] = hvals[_p]
+                            _i = _p
+                        hkeys[_i] = _key
+                        hvals[_i] = _jp
+                        n += 1
+                        generated += 1
                 continue
             # pruning: walk the diagonal from one intermediate point to the next
             steps = 0
             y = cur
             while True:
-                d = _jump(table, y, k, step, esc, lim)
+                d = np.int64(table[y, k])
+                if d == esc:
+                    d = _jump_long(table, y, k, step, esc, lim)
                 run = d if d > 0 else -d
                 if run == 0:
                     break
@@ -534,23 +583,47 @@ def jps_search(
                         tr = r + tgt * dk_r
                         tc = c + tgt * dk_c
                         if gr < gc:
-                            q, dist = _straight(table, t, tr, tc, kh, sh, esc, lim,
-                                                goal, goal_r, goal_c)
+                            _e = np.int64(table[t, kh])
+                            if _e == esc:
+                                _e = _jump_long(table, t, kh, sh, esc, lim)
+                            q, dist = _straight(_e, t, tr, tc, kh, sh, goal, goal_r, goal_c)
                         else:
-                            q, dist = _straight(table, t, tr, tc, kv, sv, esc, lim,
-                                                goal, goal_r, goal_c)
+                            _e = np.int64(table[t, kv])
+                            if _e == esc:
+                                _e = _jump_long(table, t, kv, sv, esc, lim)
+                            q, dist = _straight(_e, t, tr, tc, kv, sv, goal, goal_r, goal_c)
                         if q == goal:
                             jp = goal
                     if jp >= 0:
-                        n, new = _relax(jp, goal_r, goal_c, gcur + diag * tgt + dist, cur, g,
-                                        parent, seen, gen, closed, hkeys, hvals, n, goal_r,
-                                        goal_c, diag_k)
-                        if new:
-                            generated += 1
-                            if new == 2:
-                                n_open += 1
-                                if n_open > peak:
-                                    peak = n_open
+                        _jp = jp
+                        _s = seen[_jp]
+                        if _s != closed:
+                            _ng = gcur + diag * tgt + dist
+                            if _s != gen or _ng < g[_jp]:
+                                if _s != gen:
+                                    seen[_jp] = gen
+                                    n_open += 1
+                                    if n_open > peak:
+                                        peak = n_open
+                                g[_jp] = _ng
+                                parent[_jp] = cur
+                                _jr = goal_r
+                                _jc = goal_c
+                                _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                                _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                                _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                                _i = n  # heap_push, by hand
+                                while _i > 0:
+                                    _p = (_i - 1) >> 2
+                                    if hkeys[_p] <= _key:
+                                        break
+                                    hkeys[_i] = hkeys[_p]
+                                    hvals[_i] = hvals[_p]
+                                    _i = _p
+                                hkeys[_i] = _key
+                                hvals[_i] = _jp
+                                n += 1
+                                generated += 1
                     if gr == gc:
                         break  # nothing beyond the goal on this diagonal is needed
                 if d <= 0:
@@ -558,36 +631,80 @@ def jps_search(
                 steps += d
                 y += d * step
                 if y == goal:
-                    n, new = _relax(y, goal_r, goal_c, gcur + diag * steps, cur, g, parent,
-                                    seen, gen, closed, hkeys, hvals, n, goal_r, goal_c, diag_k)
-                    if new:
-                        generated += 1
-                        if new == 2:
-                            n_open += 1
-                            if n_open > peak:
-                                peak = n_open
+                    _jp = y
+                    _s = seen[_jp]
+                    if _s != closed:
+                        _ng = gcur + diag * steps
+                        if _s != gen or _ng < g[_jp]:
+                            if _s != gen:
+                                seen[_jp] = gen
+                                n_open += 1
+                                if n_open > peak:
+                                    peak = n_open
+                            g[_jp] = _ng
+                            parent[_jp] = cur
+                            _jr = goal_r
+                            _jc = goal_c
+                            _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                            _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                            _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                            _i = n  # heap_push, by hand
+                            while _i > 0:
+                                _p = (_i - 1) >> 2
+                                if hkeys[_p] <= _key:
+                                    break
+                                hkeys[_i] = hkeys[_p]
+                                hvals[_i] = hvals[_p]
+                                _i = _p
+                            hkeys[_i] = _key
+                            hvals[_i] = _jp
+                            n += 1
+                            generated += 1
                     break
                 yr = r + steps * dk_r
                 yc = c + steps * dk_c
                 gy = gcur + diag * steps
                 for ks in (kh, kv):
                     ss = sh if ks == kh else sv
-                    q, dist = _straight(table, y, yr, yc, ks, ss, esc, lim,
-                                        goal, goal_r, goal_c)
+                    _e = np.int64(table[y, ks])
+                    if _e == esc:
+                        _e = _jump_long(table, y, ks, ss, esc, lim)
+                    q, dist = _straight(_e, y, yr, yc, ks, ss, goal, goal_r, goal_c)
                     if q < 0:
                         continue
                     if ks == kh:
                         qr, qc = yr, yc + dist * dk_c
                     else:
                         qr, qc = yr + dist * dk_r, yc
-                    n, new = _relax(q, qr, qc, gy + dist, cur, g, parent, seen, gen, closed,
-                                    hkeys, hvals, n, goal_r, goal_c, diag_k)
-                    if new:
-                        generated += 1
-                        if new == 2:
-                            n_open += 1
-                            if n_open > peak:
-                                peak = n_open
+                    _jp = q
+                    _s = seen[_jp]
+                    if _s != closed:
+                        _ng = gy + dist
+                        if _s != gen or _ng < g[_jp]:
+                            if _s != gen:
+                                seen[_jp] = gen
+                                n_open += 1
+                                if n_open > peak:
+                                    peak = n_open
+                            g[_jp] = _ng
+                            parent[_jp] = cur
+                            _jr = qr
+                            _jc = qc
+                            _hr = _jr - goal_r if _jr > goal_r else goal_r - _jr
+                            _hc = _jc - goal_c if _jc > goal_c else goal_c - _jc
+                            _key = _ng + heuristic(3, _hr, _hc, diag_k)
+                            _i = n  # heap_push, by hand
+                            while _i > 0:
+                                _p = (_i - 1) >> 2
+                                if hkeys[_p] <= _key:
+                                    break
+                                hkeys[_i] = hkeys[_p]
+                                hvals[_i] = hvals[_p]
+                                _i = _p
+                            hkeys[_i] = _key
+                            hvals[_i] = _jp
+                            n += 1
+                            generated += 1
     ctr[0] = n
     ctr[1] = expanded
     ctr[2] = generated
