@@ -98,7 +98,7 @@ def dwa_parts(scen: object, obs: Observation, repeat: int) -> dict[str, float]:
                                                                ctrl.goal[1] - st.y),
                                    robot.max_accel)
     args = (cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
-            ctrl.clearance_radius, p["clearance_cap"], ctrl.goal[0], ctrl.goal[1],
+            ctrl.point_radius(obs), p["clearance_cap"], ctrl.goal[0], ctrl.goal[1],
             p["goal_tolerance"], obs.dt, robot.max_speed, robot.max_accel, robot.max_alpha,
             tx, ty, want, ctrl._weights, robot.max_speed * p["horizon"])
     fns = {"step": lambda: ctrl.step(obs),
