@@ -180,3 +180,71 @@ def test_planner_with_a_budget_or_record_uses_the_chunked_driver():
     assert r.status.budget_reached and r.expanded == 5
     rec = p.plan((0, 0), (29, 29), record=True)
     assert rec.expansion_order is not None and len(rec.expansion_order) == rec.expanded
+
+
+def test_planner_plan_grows_resumes_and_shares_the_workspace_stamp():
+    # An open 300x120 map: Dijkstra's and zero-heuristic A*'s frontiers outgrow the first
+    # heap and bucket buffers inside one Planner.plan call (the compiled entry returns,
+    # the buffer grows, the query resumes), and the paths outgrow the first cell buffer.
+    # The queries alternate with navlab.plan and plan_many on the same map, which borrow
+    # the same workspaces: a generation stamp out of step between them would let one
+    # query see another's cells as already seen (wrong costs or no path).
+    occ = np.zeros((120, 300), bool)
+    occ[10:110, 150] = True  # a wall, so that the paths are not straight lines
+    grid = GridMap.from_occupancy(occ)
+    S = [(0, 0), (299, 119), (75, 60), (3, 100)]
+    G = [(299, 119), (0, 0), (0, 119), (290, 5)]
+    configs = (("dijkstra", {}), ("astar", {"heuristic": "zero"}),
+               ("astar", {"connectivity": 4, "heuristic": "manhattan"}), ("jps", {}),
+               ("astar", {"tie_break": "none"}))
+    planners = [(alg, opts, Planner(grid, alg, **opts)) for alg, opts in configs]
+    for rnd in range(2):
+        for alg, opts, p in planners:
+            longest = 0
+            for s, g in zip(S, G, strict=True):
+                ref = plan(grid, s, g, alg, **opts)
+                one = p.plan(s, g) if rnd == 0 else p.plan(np.array(s), (float(g[0]), g[1]))
+                assert (one.found, one.cost, one.length, one.expanded, one.generated,
+                        one.max_frontier) == (ref.found, ref.cost, ref.length, ref.expanded,
+                                              ref.generated, ref.max_frontier)
+                assert one.path.tolist() == ref.path.tolist()
+                longest = max(longest, len(one.path))
+                assert one.start == s and one.goal == g and type(one.start[0]) is int
+                assert not one.path.flags.writeable
+                b = plan_many(grid, [s], [g], alg, **opts)
+                _same(ref, b, 0)
+            assert longest > 256  # the entry's first cell buffer did grow
+    assert max(ws.keys.shape[0] for ws in
+               grid_graph_workspaces(grid)) > 1024  # the heap did grow
+
+
+def grid_graph_workspaces(grid):
+    from navlab.planners.graph.space import grid_graph
+
+    for moves in ({}, {"connectivity": 4}):
+        from navlab.planners.api import _split_options
+
+        _, model, _, _ = _split_options("astar", dict(moves), strict=True)
+        yield from grid_graph(grid, model)._spare
+
+
+def test_planner_plan_refuses_bad_endpoints_like_plan():
+    occ = np.zeros((4, 5), bool)
+    occ[2, 3] = True
+    grid = GridMap.from_occupancy(occ)
+    for alg in COMPILED:
+        p = Planner(grid, alg)
+        p.plan((0, 0), (1, 1))  # the compiled entry is set up
+        for s, g, err, msg in (((3, 2), (0, 0), StartInvalid, "start 3,2 is on an obstacle"),
+                               ((0, 0), (5, 0), GoalInvalid, "goal 5,0 is outside"),
+                               ((-1, 0), (0, 0), StartInvalid, "start -1,0 is outside"),
+                               ((0, 0), (0, 4), GoalInvalid, "goal 0,4 is outside"),
+                               ((0, 0), (0.5, 1), InvalidOption, "two integers"),
+                               ((0, 0), 7, InvalidOption, "two integers")):
+            with pytest.raises(err, match=msg):
+                plan(grid, s, g, alg)
+            with pytest.raises(err, match=msg):
+                p.plan(s, g)
+        r = p.plan((np.int32(0), np.int64(1)), (True, 3))  # as Problem takes them
+        ref = plan(grid, (0, 1), (1, 3), alg)
+        assert (r.start, r.goal, r.cost) == ((0, 1), (1, 3), ref.cost)

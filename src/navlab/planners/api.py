@@ -149,7 +149,7 @@ def plan(
     elif max_expansions is not None or time_limit is not None:
         raise InvalidOption("give either budget or max_expansions/time_limit, not both")
     spec, moves, taken, notes = _split_options(algorithm, dict(options), strict=True)
-    problem = Problem(grid, tuple(start), tuple(goal), moves)  # type: ignore[arg-type]
+    problem = Problem(grid, start, goal, moves)  # type: ignore[arg-type]
     why = spec.requires(problem)
     if why is not None:
         raise InvalidOption(f"{algorithm} {why}")
@@ -191,7 +191,7 @@ def compare(
     results = []
     for name in names:
         spec, moves, taken, _ = _split_options(name, dict(options), strict=False)
-        problem = Problem(grid, tuple(start), tuple(goal), moves)  # type: ignore[arg-type]
+        problem = Problem(grid, start, goal, moves)  # type: ignore[arg-type]
         if not explicit and not spec.supports(problem):
             continue
         results.append(spec.func(problem, budget=budget, record=record, **taken))

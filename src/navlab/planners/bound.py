@@ -123,11 +123,11 @@ class _Engine:
         self.meta = meta
         self.table = table
         self._template: dict[str, Any] | None = None
-        # the one-query entries' parameters (see _batch.IO_PAR, FO_PAR)
+        self.occ = graph.grid.occupancy
+        # the one-query entries' parameters (see _batch.jps_one and kin)
         diag = float(graph.moves.diagonal_cost)
-        lead = [graph.wp] if kind == "jps" else [graph.wp, int(graph.has_cost)]
-        self.io_par = np.array([*lead, *ipar], dtype=np.int64)
-        self.fo_par = np.array([diag, *fpar], dtype=np.float64)
+        lead = [diag, *fpar] if kind == "jps" else [diag, *fpar, int(graph.has_cost)]
+        self.par = np.array([*lead, *ipar], dtype=np.float64)
 
     def template(self, algorithm: str) -> dict[str, Any]:
         """The fields of this engine's :class:`PlanResult` that are the same every query."""
@@ -157,13 +157,15 @@ class _Engine:
                                 qs, out_i, out_f, cells, offsets)
         return out_i, out_f, cells[: int(qs[_batch.QS_CELLS])], offsets
 
-    def run_one(self, si: int, ti: int) -> Any:
-        """One query, its path kept: ``(io, fo, cells)`` of the one-query entries.
+    def plan_one(self, sx: int, sy: int, gx: int, gy: int) -> Any:
+        """One query from cell ``(sx, sy)`` to ``(gx, gy)``: the one-query entry's answer.
 
-        The entries (``_batch.jps_one`` and kin) take the workspace's arrays and two
-        small parameter blocks kept with the workspace (``io``, ``fo``: see
-        :mod:`navlab.planners.graph._batch`), so a call passes few arguments and
-        allocates nothing here.
+        ``(code, expanded, generated, max_frontier, cost, length, time_ms, cells)``,
+        ``code`` one of ``_batch.ONE_FOUND``, ``ONE_NO_PATH``, ``ONE_BAD_START``,
+        ``ONE_BAD_GOAL`` (the endpoints are checked in the compiled call). The entries
+        (``_batch.jps_one`` and kin) take the endpoints as scalars, the workspace's
+        arrays and its state block, and the engine's parameters, so that a call passes
+        few arguments and nothing is written into arrays from here.
         """
         gr = self.graph
         # the borrow of graph.workspaces(1), inlined (list.pop/append are atomic)
@@ -173,41 +175,29 @@ class _Engine:
         except IndexError:
             ws = Workspace(gr.n)
         try:
-            blocks = ws.single
-            if blocks is None:
-                blocks = ws.single = {}
-            b = blocks.get(self)
-            if b is None:
-                io = np.zeros(_batch.IO_SIZE, dtype=np.int64)
-                io[_batch.IO_PAR:_batch.IO_PAR + len(self.io_par)] = self.io_par
-                fo = np.zeros(_batch.FO_PAR + len(self.fo_par), dtype=np.float64)
-                fo[_batch.FO_PAR:] = self.fo_par
-                b = blocks[self] = (io, fo)
-            io, fo = b
-            io[0] = si  # _batch.IO_S, IO_T, IO_GEN, IO_CODE
-            io[1] = ti
-            io[2] = ws.gen
-            io[3] = -1
             kind = self.kind
+            resume = False
             while True:
                 if kind == "jps":
-                    cells = _batch.jps_one(self.table, ws.g, ws.parent, ws.seen, ws.keys,
-                                           ws.vals, io, fo)
+                    ans = _batch.jps_one(self.table, self.occ, ws.g, ws.parent, ws.seen,
+                                         ws.keys, ws.vals, ws.state, self.par, sx, sy, gx, gy,
+                                         resume)
                 elif kind == "heap":
-                    cells = _batch.best_first_one(gr.mask, gr.cost, ws.g, ws.parent, ws.seen,
-                                                  ws.keys, ws.vals, ws.sec, ws.pos, io, fo)
+                    ans = _batch.best_first_one(gr.mask, gr.cost, self.occ, ws.g, ws.parent,
+                                                ws.seen, ws.keys, ws.vals, ws.sec, ws.pos,
+                                                ws.state, self.par, sx, sy, gx, gy, resume)
                 else:
                     heads, node, nxt = ws.buckets(64)
-                    cells = _batch.bucket_first_one(gr.mask, gr.cost, ws.g, ws.parent,
-                                                    ws.seen, heads, node, nxt, io, fo)
-                if io[3] == _batch.DONE:
-                    break
+                    ans = _batch.bucket_first_one(gr.mask, gr.cost, self.occ, ws.g, ws.parent,
+                                                  ws.seen, heads, node, nxt, ws.state,
+                                                  self.par, sx, sy, gx, gy, resume)
+                if ans[0] != _batch.ONE_GROW:
+                    return ans
                 if kind == "bucket":
-                    ws.grow_buckets(int(io[_batch.IO_NEED]))
+                    ws.grow_buckets(int(ws.state[_batch.IO_NEED]))
                 else:
                     ws.grow_heap()
-            ws.gen = np.uint32(io[2])
-            return io, fo, cells
+                resume = True
         finally:
             spare.append(ws)
 
@@ -347,40 +337,51 @@ class Planner:
         eng = self._engine
         if (eng is not None and budget is None and max_expansions is None
                 and time_limit is None and not record):
-            return self._plan_compiled(eng, start, goal)
+            # the hot path: exact ints go straight to the compiled entry, which checks
+            # them (a numpy integer is converted; anything else is Problem's to word)
+            try:
+                sx, sy = start
+                gx, gy = goal
+            except (TypeError, ValueError):
+                pass
+            else:
+                if not (type(sx) is int and type(sy) is int and type(gx) is int
+                        and type(gy) is int):
+                    sx, sy, gx, gy = _as_ints(sx, sy, gx, gy, self, start, goal)
+                return self._answer(eng, eng.plan_one(sx, sy, gx, gy), sx, sy, gx, gy)
         if budget is None and (max_expansions is not None or time_limit is not None):
             budget = Budget(max_expansions=max_expansions, time_limit=time_limit)
         elif max_expansions is not None or time_limit is not None:
             raise InvalidOption("give either budget or max_expansions/time_limit, not both")
-        eng = self._engine
+        problem = Problem(self.grid, start, goal, self.moves)  # type: ignore[arg-type]
         if eng is None or budget is not None or record:
-            problem = Problem(self.grid, start, goal, self.moves)  # type: ignore[arg-type]
             if not self._checked:
                 return self._prepare(problem) if budget is None and not record else \
                     self._generic(problem, budget, record)
             return self._generic(problem, budget, record)
-        return self._plan_compiled(eng, start, goal)
+        (sx, sy), (gx, gy) = problem.start, problem.goal
+        return self._answer(eng, eng.plan_one(sx, sy, gx, gy), sx, sy, gx, gy)
 
-    def _plan_compiled(self, eng: _Engine, start: Sequence[int], goal: Sequence[int]
-                       ) -> PlanResult:
-        """One query through the compiled one-query entry."""
-        s, t, sc, gc = self._indices(start, goal)
-        io, fo, cells = eng.run_one(s, t)
-        _, _, _, _, code, expanded, generated, frontier = io[:_batch.IO_NEED].tolist()
-        cost, length, time_ms = fo[:_batch.FO_PAR].tolist()
+    def _answer(self, eng: _Engine, ans: Any, sx: int, sy: int, gx: int, gy: int
+                ) -> PlanResult:
+        """The :class:`PlanResult` of a one-query entry's answer (or the endpoint's error)."""
+        code, expanded, generated, frontier, cost, length, time_ms, cells = ans
+        if code > _batch.ONE_NO_PATH:  # an endpoint off the map or blocked
+            Problem(self.grid, (sx, sy), (gx, gy), self.moves)  # raises, naming it
+            raise AssertionError(f"endpoints {(sx, sy)}, {(gx, gy)} refused but valid")
         # PlanResult._build's result, from a template of the fields that never change
         # (a dict update is cheaper than a call with sixteen keywords)
         r = object.__new__(PlanResult)
         d = r.__dict__
         d.update(eng.template(self.spec.name))
         d["options"] = dict(d["options"])
-        d["start"] = sc
-        d["goal"] = gc
+        d["start"] = (sx, sy)
+        d["goal"] = (gx, gy)
         d["expanded"] = expanded
         d["generated"] = generated
         d["max_frontier"] = frontier
         d["time_ms"] = time_ms
-        if code == 0:  # _core.FOUND
+        if code == _batch.ONE_FOUND:
             cells.setflags(write=False)
             d["status"] = PlanStatus.FOUND
             d["path"] = cells
@@ -389,33 +390,6 @@ class Planner:
         else:
             d["status"] = PlanStatus.NO_PATH
         return r
-
-    def _indices(self, start: Sequence[int], goal: Sequence[int]) -> tuple[int, int, Any, Any]:
-        """Padded indices of valid endpoints (the errors are Problem's own)."""
-        occ = self.grid.occupancy
-        h, w = occ.shape
-        try:
-            sx, sy = start
-            gx, gy = goal
-            if type(sx) is int and type(sy) is int and type(gx) is int and type(gy) is int:
-                ok = (0 <= sx < w and 0 <= sy < h and 0 <= gx < w and 0 <= gy < h
-                      and not occ[sy, sx] and not occ[gy, gx])
-            else:
-                ok = (type(sx) is int or isinstance(sx, np.integer)) and \
-                    (type(sy) is int or isinstance(sy, np.integer)) and \
-                    (type(gx) is int or isinstance(gx, np.integer)) and \
-                    (type(gy) is int or isinstance(gy, np.integer)) and \
-                    0 <= sx < w and 0 <= sy < h and 0 <= gx < w and 0 <= gy < h and \
-                    not occ[sy, sx] and not occ[gy, gx]
-        except (TypeError, ValueError):
-            ok = False
-        if not ok:
-            p = Problem(self.grid, start, goal, self.moves)  # type: ignore[arg-type]
-            sx, sy = p.start
-            gx, gy = p.goal
-        wp = w + 2
-        return ((int(sy) + 1) * wp + int(sx) + 1, (int(gy) + 1) * wp + int(gx) + 1,
-                (int(sx), int(sy)), (int(gx), int(gy)))
 
     # --------------------------------------------------------------- many queries
     def plan_many(self, starts: ArrayLike, goals: ArrayLike, *, paths: bool = False,
@@ -541,6 +515,19 @@ class Planner:
             why = (f"is outside the {w}x{h} map (x in 0..{w - 1}, y in 0..{h - 1})"
                    if not inside[i] else "is on an obstacle")
             raise err(cell, f"{why} (query {i})")
+
+
+def _as_ints(sx: Any, sy: Any, gx: Any, gy: Any, planner: Planner, start: Any,
+             goal: Any) -> tuple[int, int, int, int]:
+    """Endpoint coordinates as Python ints.
+
+    numpy integers are converted; anything else is taken as :class:`Problem` takes it
+    (whole floats), or refused with its error.
+    """
+    if all(type(c) is int or isinstance(c, np.integer) for c in (sx, sy, gx, gy)):
+        return int(sx), int(sy), int(gx), int(gy)
+    p = Problem(planner.grid, start, goal, planner.moves)
+    return p.start[0], p.start[1], p.goal[0], p.goal[1]
 
 
 def _cells(value: ArrayLike, name: str) -> NDArray[np.int64]:

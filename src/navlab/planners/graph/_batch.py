@@ -41,6 +41,7 @@ from numba.extending import intrinsic
 from navlab.planners.graph import _core
 from navlab.planners.graph import _jps as _jps_kernels
 from navlab.planners.graph._core import _C, EXHAUSTED, FOUND, GROW
+from navlab.planners.graph.space import STATE_SIZE
 
 __all__ = ["DONE", "GROW_CELLS", "GROW_HEAP", "best_first_batch", "bucket_first_batch",
            "clock_ns", "jps_batch"]
@@ -368,63 +369,73 @@ def jps_batch(
 
 # --------------------------------------------------------------------------------------
 # One query per call, for :meth:`navlab.Planner.plan`. numba's dispatch costs about
-# 0.2 us per argument and a microsecond per returned array, so these entries take the
-# workspace's arrays and two small parameter blocks, and return one array (the path):
+# 0.25 us per array argument, 0.1 us per scalar, and a microsecond per returned array;
+# a numpy item write from Python costs 0.3 us. So these entries take the endpoints as
+# scalars (checked here: off the map or blocked is an answer code, for the caller to
+# word the error), the workspace's arrays, its state block ``io`` and the planner's
+# parameters ``par``, and return one tuple:
 #
-# * ``io`` (int64): ``io[IO_S]``, ``io[IO_T]`` the padded start and goal, ``io[IO_GEN]``
-#   the workspace's stamp (updated), then the planner's integer parameters from
-#   ``IO_PAR`` on, and the driver's state (``ctr``, ``qs``: slots ``IO_CTR`` on);
-#   written back: ``io[IO_CODE]`` (``DONE``, or ``GROW_HEAP`` with ``io[IO_NEED]``:
-#   the caller grows the heap or buckets and calls again with ``io`` as it is, and
-#   the query resumes), ``io[IO_STATUS]``, ``io[IO_EXPANDED]``, ``io[IO_GENERATED]``,
-#   ``io[IO_FRONTIER]``. Set ``io[IO_CODE] = -1`` for a new query;
-# * ``fo`` (float64): the float parameters from ``FO_PAR`` on; written back: cost,
-#   length and time (ms) in ``fo[FO_COST]``, ``fo[FO_LENGTH]``, ``fo[FO_TIME]``.
+#     (code, expanded, generated, max_frontier, cost, length, time_ms, cells)
+#
+# ``code`` is ``ONE_FOUND`` / ``ONE_NO_PATH`` (answered), ``ONE_GROW`` (the heap or the
+# buckets are full: the caller grows them and calls again with ``resume=True``, and the
+# query goes on where it stopped; the bucket queue's size wanted is ``io[IO_NEED]``),
+# or ``ONE_BAD_START`` / ``ONE_BAD_GOAL``. ``cells`` is the path (empty unless found).
+#
+# ``io`` (int64) is the workspace's own state block (:attr:`.space.Workspace.state`):
+# slot ``IO_GEN`` is its generation stamp, which every planner using the workspace
+# shares (``Workspace.gen`` reads it), so nothing is synchronised per call; the
+# padded endpoints, the size a buffer must grow to, and the batch driver's state
+# (``ctr``, ``qs``) of a query under way follow. ``par`` (float64) holds the planner's
+# parameters, integers included (all small, exact in a double).
 #
 # The search is the batch driver's (the same code, one query), so the answers are
 # those of :func:`jps_batch` / :func:`best_first_batch` / :func:`bucket_first_batch`.
 
-(IO_S, IO_T, IO_GEN, IO_CODE, IO_STATUS, IO_EXPANDED, IO_GENERATED, IO_FRONTIER,
- IO_NEED) = range(9)
-IO_PAR = 9
-IO_CTR = 16
+IO_GEN, IO_S, IO_T, IO_NEED = range(4)
+IO_CTR = 8
 IO_QS = IO_CTR + 16
 IO_SIZE = IO_QS + QS_SIZE
-FO_COST, FO_LENGTH, FO_TIME = range(3)
-FO_PAR = 3
+assert IO_GEN == 0 and IO_SIZE <= STATE_SIZE  # Workspace.state's layout: gen first
+#: The first item of a one-query entry's answer.
+ONE_FOUND, ONE_NO_PATH, ONE_GROW, ONE_BAD_START, ONE_BAD_GOAL = range(5)
 
 
 @njit(**_C)
-def _one_state(io: Any) -> Any:  # pragma: no cover - compiled
-    """The batch driver's arrays for the single query in ``io`` (its state: views)."""
-    starts = io[IO_S:IO_S + 1]
-    goals = io[IO_T:IO_T + 1]
+def _one_state(occ: Any, io: Any, sx: int, sy: int, gx: int, gy: int,
+               resume: bool) -> Any:  # pragma: no cover - compiled
+    """Check and index the endpoints, start (or resume) the query; the driver's arrays.
+
+    Returns ``(bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets)``; ``bad``
+    is 0, or the answer code of an endpoint off the map or on an obstacle.
+    """
+    h, w = occ.shape
+    bad = 0
+    if not (0 <= sx < w and 0 <= sy < h) or occ[sy, sx]:
+        bad = ONE_BAD_START
+    elif not (0 <= gx < w and 0 <= gy < h) or occ[gy, gx]:
+        bad = ONE_BAD_GOAL
     qs = io[IO_QS:IO_QS + QS_SIZE]
-    if io[IO_CODE] != GROW_HEAP:  # a new query (else: resume the one under way)
+    if not resume and bad == 0:
+        io[IO_S] = (sy + 1) * (w + 2) + sx + 1
+        io[IO_T] = (gy + 1) * (w + 2) + gx + 1
         qs[:] = 0
         qs[QS_GEN] = io[IO_GEN]
-    return (starts, goals, io[IO_CTR:IO_QS], qs, np.empty((1, 5), dtype=np.int64),
-            np.empty((1, 3), dtype=np.float64), np.empty((256, 2), dtype=np.int64),
-            np.zeros(2, dtype=np.int64))
+    return (bad, io[IO_S:IO_S + 1], io[IO_T:IO_T + 1], io[IO_CTR:IO_QS], qs,
+            np.empty((1, 5), dtype=np.int64), np.empty((1, 3), dtype=np.float64),
+            np.empty((256, 2), dtype=np.int64), np.zeros(2, dtype=np.int64))
 
 
 @njit(**_C)
-def _one_done(code: int, io: Any, fo: Any, qs: Any, out_i: Any, out_f: Any,
-              cells: Any) -> Any:  # pragma: no cover - compiled
-    """Write the single query's answer into ``io`` / ``fo``; its cells (empty unless done)."""
+def _one_answer(code: int, io: Any, qs: Any, out_i: Any, out_f: Any,
+                cells: Any) -> Any:  # pragma: no cover - compiled
+    """The entry's answer tuple; the stamp kept in the state block."""
     io[IO_GEN] = qs[QS_GEN]
-    io[IO_CODE] = code
     if code != DONE:
         io[IO_NEED] = qs[QS_NEED]
-        return cells[:0]
-    io[IO_STATUS] = out_i[0, 0]
-    io[IO_EXPANDED] = out_i[0, 1]
-    io[IO_GENERATED] = out_i[0, 2]
-    io[IO_FRONTIER] = out_i[0, 3]
-    fo[FO_COST] = out_f[0, 0]
-    fo[FO_LENGTH] = out_f[0, 1]
-    fo[FO_TIME] = out_f[0, 2]
-    return cells[: qs[QS_CELLS]]
+        return ONE_GROW, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+    return (ONE_FOUND if out_i[0, 0] == FOUND else ONE_NO_PATH, out_i[0, 1], out_i[0, 2],
+            out_i[0, 3], out_f[0, 0], out_f[0, 1], out_f[0, 2], cells[: qs[QS_CELLS]])
 
 
 @njit(**_C)
@@ -436,74 +447,83 @@ def _grown(cells: Any, qs: Any) -> Any:  # pragma: no cover - compiled
 
 
 @njit(**_C)
-def jps_one(table: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any, io: Any,
-            fo: Any) -> Any:  # pragma: no cover - compiled
-    """One JPS query (:func:`jps_batch`); returns the path's cells.
+def jps_one(table: Any, occ: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any,
+            io: Any, par: Any, sx: int, sy: int, gx: int, gy: int,
+            resume: bool) -> Any:  # pragma: no cover - compiled
+    """One JPS query (:func:`jps_batch`) from ``(sx, sy)`` to ``(gx, gy)``.
 
-    ``io[IO_PAR:]`` = ``(wp, esc, lim, margin, pruning)``, ``fo[FO_PAR:]`` =
-    ``(diag, diag_k)``.
+    ``par`` = ``(diag, diag_k, esc, lim, margin, pruning)``.
     """
-    starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
-    wp = io[IO_PAR]
-    fpar = fo[FO_PAR + 1:FO_PAR + 2]
+    bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
+        occ, io, sx, sy, gx, gy, resume)
+    if bad:
+        return bad, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+    fpar = par[1:2]
     ipar = np.empty(5, dtype=np.int64)
-    ipar[:4] = io[IO_PAR + 1:IO_PAR + 5]
+    for k in range(4):
+        ipar[k] = np.int64(par[2 + k])
     ipar[4] = 1
     while True:
-        code = jps_batch(table, wp, fo[FO_PAR], starts, goals, g, parent, seen, keys, vals,
-                         fpar, ipar, ctr, qs, out_i, out_f, cells, offsets)
+        code = jps_batch(table, occ.shape[1] + 2, par[0], starts, goals, g, parent, seen,
+                         keys, vals, fpar, ipar, ctr, qs, out_i, out_f, cells, offsets)
         if code != GROW_CELLS:
-            return _one_done(code, io, fo, qs, out_i, out_f, cells)
+            return _one_answer(code, io, qs, out_i, out_f, cells)
         cells = _grown(cells, qs)
 
 
 @njit(**_C)
-def best_first_one(mask: Any, cost: Any, g: Any, parent: Any, seen: Any, keys: Any, vals: Any,
-                   sec: Any, pos: Any, io: Any, fo: Any) -> Any:  # pragma: no cover - compiled
-    """One best-first query (:func:`best_first_batch`); returns the path's cells.
+def best_first_one(mask: Any, cost: Any, occ: Any, g: Any, parent: Any, seen: Any, keys: Any,
+                   vals: Any, sec: Any, pos: Any, io: Any, par: Any, sx: int, sy: int,
+                   gx: int, gy: int, resume: bool) -> Any:  # pragma: no cover - compiled
+    """One best-first query (:func:`best_first_batch`) from ``(sx, sy)`` to ``(gx, gy)``.
 
-    ``io[IO_PAR:]`` = ``(wp, has_cost, hkind, tie)``, ``fo[FO_PAR:]`` = ``(diag, wg,
-    wh, diag_k, tie_eps)``.
+    ``par`` = ``(diag, wg, wh, diag_k, tie_eps, has_cost, hkind, tie)``.
     """
-    starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
-    wp = io[IO_PAR]
-    has_cost = io[IO_PAR + 1] != 0
-    fpar = fo[FO_PAR + 1:FO_PAR + 5]
+    bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
+        occ, io, sx, sy, gx, gy, resume)
+    if bad:
+        return bad, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+    fpar = par[1:5]
     ipar = np.empty(3, dtype=np.int64)
-    ipar[:2] = io[IO_PAR + 2:IO_PAR + 4]
+    ipar[0] = np.int64(par[6])
+    ipar[1] = np.int64(par[7])
     ipar[2] = 1
+    has_cost = par[5] != 0.0
     while True:
-        code = best_first_batch(mask, cost, has_cost, wp, fo[FO_PAR], starts, goals, g, parent,
-                                seen, keys, vals, sec, pos, fpar, ipar, ctr, qs, out_i, out_f,
-                                cells, offsets)
+        code = best_first_batch(mask, cost, has_cost, occ.shape[1] + 2, par[0], starts, goals,
+                                g, parent, seen, keys, vals, sec, pos, fpar, ipar, ctr, qs,
+                                out_i, out_f, cells, offsets)
         if code != GROW_CELLS:
-            return _one_done(code, io, fo, qs, out_i, out_f, cells)
+            return _one_answer(code, io, qs, out_i, out_f, cells)
         cells = _grown(cells, qs)
 
 
 @njit(**_C)
-def bucket_first_one(mask: Any, cost: Any, g: Any, parent: Any, seen: Any, heads: Any,
-                     pool_node: Any, pool_next: Any, io: Any,
-                     fo: Any) -> Any:  # pragma: no cover - compiled
-    """One bucket-queue query (:func:`bucket_first_batch`); returns the path's cells.
+def bucket_first_one(mask: Any, cost: Any, occ: Any, g: Any, parent: Any, seen: Any,
+                     heads: Any, pool_node: Any, pool_next: Any, io: Any, par: Any, sx: int,
+                     sy: int, gx: int, gy: int,
+                     resume: bool) -> Any:  # pragma: no cover - compiled
+    """One bucket-queue query (:func:`bucket_first_batch`) from ``(sx, sy)`` to ``(gx, gy)``.
 
-    ``io[IO_PAR:]`` = ``(wp, has_cost, hkind, margin)``, ``fo[FO_PAR:]`` = ``(diag,
-    wg, wh, diag_k)``. A ``GROW_HEAP`` answer asks for bucket heads to
-    ``io[IO_NEED]`` and a doubled pool.
+    ``par`` = ``(diag, wg, wh, diag_k, has_cost, hkind, margin)``. A ``ONE_GROW``
+    answer asks for bucket heads to ``io[IO_NEED]`` and a doubled pool.
     """
-    starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(io)
-    wp = io[IO_PAR]
-    has_cost = io[IO_PAR + 1] != 0
-    fpar = fo[FO_PAR + 1:FO_PAR + 4]
+    bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
+        occ, io, sx, sy, gx, gy, resume)
+    if bad:
+        return bad, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+    fpar = par[1:4]
     ipar = np.empty(3, dtype=np.int64)
-    ipar[:2] = io[IO_PAR + 2:IO_PAR + 4]
+    ipar[0] = np.int64(par[5])
+    ipar[1] = np.int64(par[6])
     ipar[2] = 1
+    has_cost = par[4] != 0.0
     while True:
-        code = bucket_first_batch(mask, cost, has_cost, wp, fo[FO_PAR], starts, goals, g,
-                                  parent, seen, heads, pool_node, pool_next, fpar, ipar, ctr,
-                                  qs, out_i, out_f, cells, offsets)
+        code = bucket_first_batch(mask, cost, has_cost, occ.shape[1] + 2, par[0], starts,
+                                  goals, g, parent, seen, heads, pool_node, pool_next, fpar,
+                                  ipar, ctr, qs, out_i, out_f, cells, offsets)
         if code != GROW_CELLS:
-            return _one_done(code, io, fo, qs, out_i, out_f, cells)
+            return _one_answer(code, io, qs, out_i, out_f, cells)
         cells = _grown(cells, qs)
 
 

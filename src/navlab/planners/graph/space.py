@@ -52,6 +52,10 @@ def move_masks(free: NDArray[np.bool_], moves: MoveModel) -> NDArray[np.uint8]:
     return mask
 
 
+#: Slots of :attr:`Workspace.state` (the one-query entries use up to 32).
+STATE_SIZE = 32
+
+
 class Workspace:
     """Per-query buffers for one search direction, reused across queries."""
 
@@ -64,13 +68,26 @@ class Workspace:
         self.keys = np.empty(1024, dtype=np.float64)
         self.vals = np.empty(1024, dtype=np.int32)
         self.sec = np.empty(1024, dtype=np.float64)
-        self.gen = np.uint32(0)
+        #: small int64 state shared with the compiled one-query entries: slot 0 is the
+        #: generation stamp (:attr:`gen`), the rest is theirs
+        #: (:mod:`navlab.planners.graph._batch`)
+        self.state = np.zeros(STATE_SIZE, dtype=np.int64)
         self._queue: NDArray[np.int32] | None = None
         self._heads: NDArray[np.int32] | None = None
         self._pool_node: NDArray[np.int32] | None = None
         self._pool_next: NDArray[np.int32] | None = None
-        #: the one-query parameter blocks of :meth:`navlab.planners.bound.Planner.plan`, by engine
-        self.single: dict[Any, tuple[NDArray[Any], ...]] | None = None
+
+    @property
+    def gen(self) -> np.uint32:
+        """The generation stamp (``seen[i] == gen``: seen this query, ``gen + 1``: closed).
+
+        Kept in :attr:`state` (slot 0), where compiled code reads and advances it too.
+        """
+        return np.uint32(self.state[0])
+
+    @gen.setter
+    def gen(self, value: Any) -> None:
+        self.state[0] = int(value)
 
     def buckets(
         self, nheads: int

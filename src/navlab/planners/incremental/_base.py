@@ -73,7 +73,7 @@ class Replanner:
     def __init__(self, grid: GridMap, start: Sequence[int], goal: Sequence[int],
                  moves: MoveModel | None = None, **move_options: Any):
         self.moves = _moves(moves, dict(move_options))
-        problem = Problem(grid, tuple(start), tuple(goal), self.moves)  # type: ignore[arg-type]
+        problem = Problem(grid, start, goal, self.moves)  # type: ignore[arg-type]
         self._grid0 = grid
         h, w = grid.shape
         self.height, self.width = h, w

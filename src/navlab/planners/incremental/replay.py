@@ -103,7 +103,7 @@ def replay(grid: GridMap, start: Sequence[int], goal: Sequence[int],
     >>> [(s.step, round(s.result.cost, 3), round(s.astar.cost, 3)) for s in out]
     [(0, 8.0, 8.0), (1, 8.243, 8.243)]
     """
-    rp = make_replanner(algorithm, grid, tuple(start), tuple(goal), **move_options)
+    rp = make_replanner(algorithm, grid, start, goal, **move_options)
     out = []
 
     def answer(i: int, st: ChangeStep | None) -> None:
