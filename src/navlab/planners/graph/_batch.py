@@ -43,8 +43,8 @@ from navlab.planners.graph import _jps as _jps_kernels
 from navlab.planners.graph._core import _C, EXHAUSTED, FOUND, GROW
 from navlab.planners.graph.space import STATE_SIZE
 
-__all__ = ["DONE", "GROW_CELLS", "GROW_HEAP", "best_first_batch", "bucket_first_batch",
-           "clock_ns", "jps_batch"]
+__all__ = ["DONE", "GROW_CELLS", "GROW_HEAP", "best_first_batch", "borrowed",
+           "bucket_first_batch", "clock_ns", "jps_batch"]
 
 _CLOCK_MONOTONIC = 1
 #: What a driver returns: all queries answered, or a buffer to grow before calling again.
@@ -81,6 +81,30 @@ def _clock_ns(typingctx: Any) -> Any:  # pragma: no cover - compiled
         return builder.add(builder.mul(sec, ir.Constant(i64, 1_000_000_000)), nsec)
 
     return sig, codegen
+
+
+@intrinsic
+def borrowed(typingctx: Any, arr: Any) -> Any:  # pragma: no cover - compiled
+    """A view of ``arr`` without its reference count: the same array, no owner.
+
+    numba counts a reference to every array argument of a compiled call that is not
+    inlined (an atomic increment on entry, a decrement on each exit), so a driver
+    that calls the per-query helpers and the kernel with a dozen arrays pays about a
+    hundred atomic operations per query, measurable on short queries. The drivers
+    borrow their arrays once per call (the caller holds the real references for the
+    whole call) and pass these views on: the reference counting of a view without an
+    owner returns at its null check. Never return a borrowed array to Python.
+    """
+    if not isinstance(arr, types.Array):
+        return None
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        ary = context.make_array(signature.args[0])(context, builder, value=args[0])
+        ary.meminfo = cgutils.get_null_value(ary.meminfo.type)
+        ary.parent = cgutils.get_null_value(ary.parent.type)
+        return ary._getvalue()
+
+    return arr(arr), codegen
 
 
 @njit(**_C)
@@ -206,6 +230,26 @@ def best_first_batch(
     Returns ``DONE``, or ``GROW_HEAP`` / ``GROW_CELLS`` for the caller to grow that
     buffer and call again (the query in progress resumes).
     """
+    # the caller holds these for the whole call (see borrowed)
+    mask = borrowed(mask)
+    cost = borrowed(cost)
+    starts = borrowed(starts)
+    goals = borrowed(goals)
+    g = borrowed(g)
+    parent = borrowed(parent)
+    seen = borrowed(seen)
+    keys = borrowed(keys)
+    vals = borrowed(vals)
+    sec = borrowed(sec)
+    pos = borrowed(pos)
+    fpar = borrowed(fpar)
+    ipar = borrowed(ipar)
+    ctr = borrowed(ctr)
+    qs = borrowed(qs)
+    out_i = borrowed(out_i)
+    out_f = borrowed(out_f)
+    cells = borrowed(cells)
+    offsets = borrowed(offsets)
     wg = fpar[0]
     wh = fpar[1]
     diag_k = fpar[2]
@@ -262,6 +306,25 @@ def bucket_first_batch(
     ``DONE``, ``GROW_HEAP`` (grow the bucket heads to ``qs[QS_NEED]`` and double the
     pool) or ``GROW_CELLS``.
     """
+    # the caller holds these for the whole call (see borrowed)
+    mask = borrowed(mask)
+    cost = borrowed(cost)
+    starts = borrowed(starts)
+    goals = borrowed(goals)
+    g = borrowed(g)
+    parent = borrowed(parent)
+    seen = borrowed(seen)
+    heads = borrowed(heads)
+    pool_node = borrowed(pool_node)
+    pool_next = borrowed(pool_next)
+    fpar = borrowed(fpar)
+    ipar = borrowed(ipar)
+    ctr = borrowed(ctr)
+    qs = borrowed(qs)
+    out_i = borrowed(out_i)
+    out_f = borrowed(out_f)
+    cells = borrowed(cells)
+    offsets = borrowed(offsets)
     wg = fpar[0]
     wh = fpar[1]
     diag_k = fpar[2]
@@ -327,6 +390,23 @@ def jps_batch(
     ``fpar`` = ``(diag_k,)``, ``ipar`` = ``(esc, lim, margin, pruning, want_paths)``.
     Returns as :func:`best_first_batch`.
     """
+    # the caller holds these for the whole call (see borrowed)
+    table = borrowed(table)
+    starts = borrowed(starts)
+    goals = borrowed(goals)
+    g = borrowed(g)
+    parent = borrowed(parent)
+    seen = borrowed(seen)
+    keys = borrowed(keys)
+    vals = borrowed(vals)
+    fpar = borrowed(fpar)
+    ipar = borrowed(ipar)
+    ctr = borrowed(ctr)
+    qs = borrowed(qs)
+    out_i = borrowed(out_i)
+    out_f = borrowed(out_f)
+    cells = borrowed(cells)
+    offsets = borrowed(offsets)
     diag_k = fpar[0]
     esc = ipar[0]
     lim = ipar[1]
@@ -454,6 +534,16 @@ def jps_one(table: Any, occ: Any, g: Any, parent: Any, seen: Any, keys: Any, val
 
     ``par`` = ``(diag, diag_k, esc, lim, margin, pruning)``.
     """
+    # the caller holds these for the whole call (see borrowed)
+    table = borrowed(table)
+    occ = borrowed(occ)
+    g = borrowed(g)
+    parent = borrowed(parent)
+    seen = borrowed(seen)
+    keys = borrowed(keys)
+    vals = borrowed(vals)
+    io = borrowed(io)
+    par = borrowed(par)
     bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
         occ, io, sx, sy, gx, gy, resume)
     if bad:
@@ -479,6 +569,19 @@ def best_first_one(mask: Any, cost: Any, occ: Any, g: Any, parent: Any, seen: An
 
     ``par`` = ``(diag, wg, wh, diag_k, tie_eps, has_cost, hkind, tie)``.
     """
+    # the caller holds these for the whole call (see borrowed)
+    mask = borrowed(mask)
+    cost = borrowed(cost)
+    occ = borrowed(occ)
+    g = borrowed(g)
+    parent = borrowed(parent)
+    seen = borrowed(seen)
+    keys = borrowed(keys)
+    vals = borrowed(vals)
+    sec = borrowed(sec)
+    pos = borrowed(pos)
+    io = borrowed(io)
+    par = borrowed(par)
     bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
         occ, io, sx, sy, gx, gy, resume)
     if bad:
@@ -508,6 +611,18 @@ def bucket_first_one(mask: Any, cost: Any, occ: Any, g: Any, parent: Any, seen: 
     ``par`` = ``(diag, wg, wh, diag_k, has_cost, hkind, margin)``. A ``ONE_GROW``
     answer asks for bucket heads to ``io[IO_NEED]`` and a doubled pool.
     """
+    # the caller holds these for the whole call (see borrowed)
+    mask = borrowed(mask)
+    cost = borrowed(cost)
+    occ = borrowed(occ)
+    g = borrowed(g)
+    parent = borrowed(parent)
+    seen = borrowed(seen)
+    heads = borrowed(heads)
+    pool_node = borrowed(pool_node)
+    pool_next = borrowed(pool_next)
+    io = borrowed(io)
+    par = borrowed(par)
     bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
         occ, io, sx, sy, gx, gy, resume)
     if bad:
