@@ -2,12 +2,13 @@
 
 from __future__ import annotations
 
+import itertools
 import math
 import re
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from navlab import Budget, GridMap, InvalidOption, MoveModel, PlanStatus, Problem, plan, registry
@@ -342,3 +343,34 @@ def test_distance_field_equals_reference(case):
     ).reshape(grid.shape)
     assert np.array_equal(np.isinf(d), np.isinf(ref))
     np.testing.assert_allclose(d[np.isfinite(d)], ref[np.isfinite(ref)], rtol=1e-9, atol=1e-12)
+
+
+@settings(max_examples=60, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1), w=st.integers(1, 40), n=st.integers(0, 60),
+       has_cost=st.booleans())
+def test_path_summary_follows_the_moves_like_a_division_per_cell(seed, w, n, has_cost):
+    # path_summary walks the cells move by move (one division for the first cell);
+    # the reference divides every index, and sums the costs in the same order
+    from navlab.planners.graph import _core
+
+    rng = np.random.default_rng(seed)
+    wp, hp = w + 2, 50
+    moves = [1, -1, wp, -wp, wp + 1, wp - 1, 1 - wp, -wp - 1]
+    x = int(rng.integers(0, wp * hp))
+    path = [x]
+    for _ in range(n):  # mostly single moves, now and then a jump of any size
+        x += moves[rng.integers(8)] if rng.random() < 0.9 else int(rng.integers(-3 * wp, 3 * wp))
+        x = abs(x)  # indices stay on the padded grid's side of zero
+        path.append(x)
+    path = np.array(path, dtype=np.int64)
+    cost = rng.uniform(1, 3, int(path.max(initial=0)) + 1)
+    cells, total, length = _core.path_summary(path, wp, 1.5, cost, has_cost)
+    r, c = np.divmod(path, wp)
+    np.testing.assert_array_equal(cells, np.stack([c - 1, r - 1], axis=1))
+    ref, straight, diagonal = 0.0, 0, 0
+    for a, b in itertools.pairwise(path.tolist()):
+        d = 1.0 if abs(b - a) in (1, wp) else 1.5
+        straight += d == 1.0
+        diagonal += d != 1.0
+        ref += d * (0.5 * (cost[a] + cost[b]) if has_cost else 1.0)
+    assert total == ref and length == straight + np.sqrt(2.0) * diagonal

@@ -769,28 +769,60 @@ def path_summary(path, wp, diag, cost, has_cost):  # pragma: no cover - compiled
     """Cells ``(x, y)``, cost and geometric length of a path of padded indices, one pass.
 
     The cost is the cost model's own sum of the moves (``d * (c_a + c_b) / 2`` with a
-    cost layer); the length counts straight steps 1 and diagonal steps sqrt 2.
+    cost layer); the length counts straight steps 1 and diagonal steps sqrt 2. The
+    cells follow the moves (a division only for the first cell and after a step that
+    is not a move within a row's bounds, not one per cell: a division costs tens of
+    cycles, microseconds on a path of a few hundred cells).
     """
     n = path.shape[0]
     cells = np.empty((n, 2), dtype=np.int64)
     total = 0.0
     straight = 0
     diagonal = 0
-    for i in range(n):
-        r = path[i] // wp
-        cells[i, 0] = path[i] - r * wp - 1
+    if n == 0:
+        return cells, total, 0.0
+    r = path[0] // wp
+    c = path[0] - r * wp
+    cells[0, 0] = c - 1
+    cells[0, 1] = r - 1
+    for i in range(1, n):
+        step = path[i] - path[i - 1]
+        if step == 1:
+            c += 1
+        elif step == -1:
+            c -= 1
+        elif step == wp:
+            r += 1
+        elif step == -wp:
+            r -= 1
+        elif step == wp + 1:
+            r += 1
+            c += 1
+        elif step == wp - 1:
+            r += 1
+            c -= 1
+        elif step == 1 - wp:
+            r -= 1
+            c += 1
+        elif step == -wp - 1:
+            r -= 1
+            c -= 1
+        else:  # not one move: the cell from its index
+            c = -1
+        if c < 0 or c >= wp:  # (r, c) keeps r * wp + c == path[i]; off the row: divide
+            r = path[i] // wp
+            c = path[i] - r * wp
+        cells[i, 0] = c - 1
         cells[i, 1] = r - 1
-        if i > 0:
-            step = path[i] - path[i - 1]
-            if step < 0:
-                step = -step
-            d = 1.0
-            if step == 1 or step == wp:
-                straight += 1
-            else:
-                diagonal += 1
-                d = diag
-            if has_cost:
-                d *= 0.5 * (cost[path[i - 1]] + cost[path[i]])
-            total += d
+        if step < 0:
+            step = -step
+        d = 1.0
+        if step == 1 or step == wp:
+            straight += 1
+        else:
+            diagonal += 1
+            d = diag
+        if has_cost:
+            d *= 0.5 * (cost[path[i - 1]] + cost[path[i]])
+        total += d
     return cells, total, straight + np.sqrt(2.0) * diagonal
