@@ -82,6 +82,13 @@ def test_plan_many_equals_plan_query_by_query(case, algorithm, options):
     b = plan_many(grid, starts, goals, algorithm, paths=True, **opts)
     assert b.compiled == (algorithm in COMPILED)
     assert len(b) == len(starts)
+    # without the paths (JPS then sums its links without writing cells): the same numbers
+    nb = plan_many(grid, starts, goals, algorithm, **opts)
+    assert nb.paths is None
+    for f in ("found", "expanded", "generated", "max_frontier", "path_cells"):
+        np.testing.assert_array_equal(getattr(nb, f), getattr(b, f))
+    np.testing.assert_array_equal(nb.cost, b.cost)  # nan where not found: equal too
+    np.testing.assert_array_equal(nb.length, b.length)
     p = Planner(grid, algorithm, **opts)
     for i, (s, g) in enumerate(zip(starts, goals, strict=True)):
         r = plan(grid, s, g, algorithm, **opts)

@@ -188,19 +188,25 @@ def _finish(q: int, ctr: Any, parent: Any, t: int, wp: int, diag: float, cost: A
             if n_cells + k > cells.shape[0]:
                 qs[QS_NEED] = n_cells + k
                 return False
-        if segments:  # JPS's links: diagonal-then-straight, filled by its own rule
-            idx = np.empty(_jps_kernels.jps_path_length(parent, t, wp), dtype=np.int64)
-            _jps_kernels.jps_fill(parent, t, wp, idx)
-            path, c, length = _core.path_summary(idx, wp, diag, cost, has_cost)
+        if segments and not want_paths:
+            # JPS without its paths kept: cost and length from the links alone (the
+            # same additions as the path's summary), no cell written
+            c, length, k = _jps_kernels.jps_cost_length(parent, t, wp, diag)
         else:
-            path, c, length = _core.trace_summary(parent, t, wp, diag, cost, has_cost, False)
-        k = path.shape[0]
-        if want_paths:
-            if n_cells + k > cells.shape[0]:
-                qs[QS_NEED] = n_cells + k
-                return False
-            cells[n_cells:n_cells + k] = path
-            n_cells += k
+            if segments:  # JPS's links: diagonal-then-straight, filled by its own rule
+                idx = np.empty(_jps_kernels.jps_path_length(parent, t, wp), dtype=np.int64)
+                _jps_kernels.jps_fill(parent, t, wp, idx)
+                path, c, length = _core.path_summary(idx, wp, diag, cost, has_cost)
+            else:
+                path, c, length = _core.trace_summary(parent, t, wp, diag, cost, has_cost,
+                                                      False)
+            k = path.shape[0]
+            if want_paths:
+                if n_cells + k > cells.shape[0]:
+                    qs[QS_NEED] = n_cells + k
+                    return False
+                cells[n_cells:n_cells + k] = path
+                n_cells += k
         out_f[q, 0] = c
         out_f[q, 1] = length
         out_i[q, 4] = k

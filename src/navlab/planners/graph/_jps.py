@@ -732,6 +732,47 @@ def jps_path_length(parent, goal, wp):  # pragma: no cover - compiled
 
 
 @njit(**_C)
+def jps_cost_length(parent, goal, wp, diag):  # pragma: no cover - compiled
+    """Cost, length and cell count of the path to ``goal``, without writing its cells.
+
+    The same additions in the same order as :func:`._core.path_summary` over the
+    path that :func:`jps_fill` writes (each link forwards: its diagonal run, then its
+    straight run), so the cost is equal to the bit; only the jump points are stored.
+    """
+    m = 0
+    x = goal
+    while x >= 0:
+        m += 1
+        x = parent[x]
+    pts = np.empty(m, dtype=np.int64)
+    x = goal
+    for i in range(m - 1, -1, -1):
+        pts[i] = x
+        x = parent[x]
+    total = 0.0
+    straight = 0
+    diagonal = 0
+    for j in range(1, m):
+        a = pts[j - 1]
+        b = pts[j]
+        ar = a // wp
+        br = b // wp
+        adr = br - ar if br > ar else ar - br
+        ac = a - ar * wp
+        bc = b - br * wp
+        adc = bc - ac if bc > ac else ac - bc
+        nd = adr if adr < adc else adc
+        ns = (adr if adr > adc else adc) - nd
+        for _ in range(nd):
+            total += diag
+        for _ in range(ns):
+            total += 1.0
+        diagonal += nd
+        straight += ns
+    return total, straight + np.sqrt(2.0) * diagonal, straight + diagonal + 1
+
+
+@njit(**_C)
 def jps_fill(parent, goal, wp, out):  # pragma: no cover - compiled
     """Write the path to ``goal`` (padded indices, root first) into ``out[:m]``; returns ``m``.
 
