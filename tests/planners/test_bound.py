@@ -17,6 +17,7 @@ from navlab import (
     GoalInvalid,
     GridMap,
     InvalidOption,
+    MoveModel,
     Planner,
     StartInvalid,
     UnknownAlgorithm,
@@ -24,6 +25,7 @@ from navlab import (
     plan_many,
     registry,
 )
+from navlab.planners.graph.space import grid_graph
 from tests.planners.test_graph_search import MODELS
 from tests.reference import assert_valid_path, free_cells
 
@@ -221,18 +223,9 @@ def test_planner_plan_grows_resumes_and_shares_the_workspace_stamp():
                 b = plan_many(grid, [s], [g], alg, **opts)
                 _same(ref, b, 0)
             assert longest > 256  # the entry's first cell buffer did grow
-    assert max(ws.keys.shape[0] for ws in
-               grid_graph_workspaces(grid)) > 1024  # the heap did grow
-
-
-def grid_graph_workspaces(grid):
-    from navlab.planners.graph.space import grid_graph
-
-    for moves in ({}, {"connectivity": 4}):
-        from navlab.planners.api import _split_options
-
-        _, model, _, _ = _split_options("astar", dict(moves), strict=True)
-        yield from grid_graph(grid, model)._spare
+    spare = [ws for m in (MoveModel(), MoveModel(connectivity=4))
+             for ws in grid_graph(grid, m)._spare]
+    assert max(ws.keys.shape[0] for ws in spare) > 1024  # the heap did grow
 
 
 def test_planner_plan_refuses_bad_endpoints_like_plan():

@@ -338,17 +338,16 @@ class Planner:
         if (eng is not None and budget is None and max_expansions is None
                 and time_limit is None and not record):
             # the hot path: exact ints go straight to the compiled entry, which checks
-            # them (a numpy integer is converted; anything else is Problem's to word)
+            # them; anything else (numpy integers, whole floats) goes through Problem below
             try:
                 sx, sy = start
                 gx, gy = goal
             except (TypeError, ValueError):
                 pass
             else:
-                if not (type(sx) is int and type(sy) is int and type(gx) is int
+                if (type(sx) is int and type(sy) is int and type(gx) is int
                         and type(gy) is int):
-                    sx, sy, gx, gy = _as_ints(sx, sy, gx, gy, self, start, goal)
-                return self._answer(eng, eng.plan_one(sx, sy, gx, gy), sx, sy, gx, gy)
+                    return self._answer(eng, eng.plan_one(sx, sy, gx, gy), sx, sy, gx, gy)
         if budget is None and (max_expansions is not None or time_limit is not None):
             budget = Budget(max_expansions=max_expansions, time_limit=time_limit)
         elif max_expansions is not None or time_limit is not None:
@@ -515,19 +514,6 @@ class Planner:
             why = (f"is outside the {w}x{h} map (x in 0..{w - 1}, y in 0..{h - 1})"
                    if not inside[i] else "is on an obstacle")
             raise err(cell, f"{why} (query {i})")
-
-
-def _as_ints(sx: Any, sy: Any, gx: Any, gy: Any, planner: Planner, start: Any,
-             goal: Any) -> tuple[int, int, int, int]:
-    """Endpoint coordinates as Python ints.
-
-    numpy integers are converted; anything else is taken as :class:`Problem` takes it
-    (whole floats), or refused with its error.
-    """
-    if all(type(c) is int or isinstance(c, np.integer) for c in (sx, sy, gx, gy)):
-        return int(sx), int(sy), int(gx), int(gy)
-    p = Problem(planner.grid, start, goal, planner.moves)
-    return p.start[0], p.start[1], p.goal[0], p.goal[1]
 
 
 def _cells(value: ArrayLike, name: str) -> NDArray[np.int64]:
