@@ -201,3 +201,43 @@ def test_table_dtype_is_checked():
     graph = grid_graph(GridMap.from_occupancy(np.zeros((3, 3), bool)), MoveModel())
     with pytest.raises(InvalidOption, match="int8 or int16, not float64"):
         build_compact_table(graph, np.float64)
+
+
+@given(seed=st.integers(0, 2**32 - 1), links=st.integers(0, 30))
+def test_jps_cells_equal_the_filled_path_and_its_summary(seed, links):
+    # jps_cells walks the links (diagonal run, then straight run) writing cells as it
+    # goes; the reference fills every padded index (jps_fill) and summarises them
+    # (path_summary, a division per off-row step): cells, cost to the bit, length
+    rng = np.random.default_rng(seed)
+    wp = 203
+    parent = np.full(wp * wp, -2, dtype=np.int32)
+    r, c = 101, 101
+    root = a = r * wp + c
+    parent[root] = -1
+    used = {root}
+    for _ in range(links):
+        nd, ns = (int(v) for v in rng.integers(0, 4, 2))
+        if nd + ns == 0:
+            continue
+        sr, sc = (int(v) for v in rng.choice([-1, 1], 2))
+        vertical = bool(rng.integers(2))
+        br = r + sr * nd + (sr * ns if vertical else 0)
+        bc = c + sc * nd + (0 if vertical else sc * ns)
+        b = br * wp + bc
+        if b in used:
+            continue
+        parent[b] = a
+        used.add(b)
+        a, r, c = b, br, bc
+    goal = a
+    m = _jps.jps_path_length(parent, goal, wp)
+    idx = np.empty(m, dtype=np.int64)
+    _jps.jps_fill(parent, goal, wp, idx)
+    ref_cells, ref_cost, ref_length = _core.path_summary(idx, wp, 1.5, np.ones(1), False)
+    cells = np.full((m + 3, 2), -7, dtype=np.int64)
+    cost, length, k = _jps.jps_cells(parent, goal, wp, 1.5, cells, 2, True)
+    assert k == m
+    np.testing.assert_array_equal(cells[2:2 + m], ref_cells)
+    assert (cells[:2] == -7).all() and (cells[2 + m:] == -7).all()  # nothing outside
+    assert cost == ref_cost and length == ref_length
+    assert _jps.jps_cells(parent, goal, wp, 1.5, cells[:0], 0, False) == (cost, length, m)

@@ -372,7 +372,7 @@ class Planner:
         # (a dict update is cheaper than a call with sixteen keywords)
         r = object.__new__(PlanResult)
         d = r.__dict__
-        d.update(eng.template(self.spec.name))
+        d.update(eng._template or eng.template(self.spec.name))
         d["options"] = dict(d["options"])
         d["start"] = (sx, sy)
         d["goal"] = (gx, gy)
@@ -381,7 +381,6 @@ class Planner:
         d["max_frontier"] = frontier
         d["time_ms"] = time_ms
         if code == _batch.ONE_FOUND:
-            cells.setflags(write=False)
             d["status"] = PlanStatus.FOUND
             d["path"] = cells
             d["cost"] = cost

@@ -36,6 +36,7 @@ import numpy as np
 from llvmlite import ir
 from numba import njit, types
 from numba.core import cgutils
+from numba.core.imputils import impl_ret_borrowed
 from numba.extending import intrinsic
 
 from navlab.planners.graph import _core
@@ -105,6 +106,24 @@ def borrowed(typingctx: Any, arr: Any) -> Any:  # pragma: no cover - compiled
         return ary._getvalue()
 
     return arr(arr), codegen
+
+
+@intrinsic
+def read_only(typingctx: Any, arr: Any) -> Any:  # pragma: no cover - compiled
+    """``arr``, typed read-only: returned to Python, it is a numpy array not writeable.
+
+    numba boxes an array of a read-only type with numpy's writeable flag off (set in
+    C as the array object is made), so a one-query entry's path comes back frozen
+    without a ``setflags(write=False)`` call from Python (about 0.6 us).
+    """
+    if not isinstance(arr, types.Array):
+        return None
+    frozen = arr.copy(readonly=True)
+
+    def codegen(context: Any, builder: Any, signature: Any, args: Any) -> Any:
+        return impl_ret_borrowed(context, builder, signature.return_type, args[0])
+
+    return frozen(arr), codegen
 
 
 @njit(**_C)
@@ -188,25 +207,19 @@ def _finish(q: int, ctr: Any, parent: Any, t: int, wp: int, diag: float, cost: A
             if n_cells + k > cells.shape[0]:
                 qs[QS_NEED] = n_cells + k
                 return False
-        if segments and not want_paths:
-            # JPS without its paths kept: cost and length from the links alone (the
-            # same additions as the path's summary), no cell written
-            c, length, k = _jps_kernels.jps_cost_length(parent, t, wp, diag)
+        if segments:
+            # JPS's links: the cells written straight into the buffer (or, without
+            # paths kept, only the cost and length summed), one pass, no index array
+            c, length, k = _jps_kernels.jps_cells(parent, t, wp, diag, cells, n_cells,
+                                                  want_paths)
         else:
-            if segments:  # JPS's links: diagonal-then-straight, filled by its own rule
-                idx = np.empty(_jps_kernels.jps_path_length(parent, t, wp), dtype=np.int64)
-                _jps_kernels.jps_fill(parent, t, wp, idx)
-                path, c, length = _core.path_summary(idx, wp, diag, cost, has_cost)
-            else:
-                path, c, length = _core.trace_summary(parent, t, wp, diag, cost, has_cost,
-                                                      False)
+            path, c, length = _core.trace_summary(parent, t, wp, diag, cost, has_cost,
+                                                  False)
             k = path.shape[0]
             if want_paths:
-                if n_cells + k > cells.shape[0]:
-                    qs[QS_NEED] = n_cells + k
-                    return False
                 cells[n_cells:n_cells + k] = path
-                n_cells += k
+        if want_paths:
+            n_cells += k
         out_f[q, 0] = c
         out_f[q, 1] = length
         out_i[q, 4] = k
@@ -466,7 +479,8 @@ def jps_batch(
 # ``code`` is ``ONE_FOUND`` / ``ONE_NO_PATH`` (answered), ``ONE_GROW`` (the heap or the
 # buckets are full: the caller grows them and calls again with ``resume=True``, and the
 # query goes on where it stopped; the bucket queue's size wanted is ``io[IO_NEED]``),
-# or ``ONE_BAD_START`` / ``ONE_BAD_GOAL``. ``cells`` is the path (empty unless found).
+# or ``ONE_BAD_START`` / ``ONE_BAD_GOAL``. ``cells`` is the path (empty unless found),
+# a new array, not writeable (:func:`read_only`).
 #
 # ``io`` (int64) is the workspace's own state block (:attr:`.space.Workspace.state`):
 # slot ``IO_GEN`` is its generation stamp, which every planner using the workspace
@@ -493,7 +507,9 @@ def _one_state(occ: Any, io: Any, sx: int, sy: int, gx: int, gy: int,
     """Check and index the endpoints, start (or resume) the query; the driver's arrays.
 
     Returns ``(bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets)``; ``bad``
-    is 0, or the answer code of an endpoint off the map or on an obstacle.
+    is 0, or the answer code of an endpoint off the map or on an obstacle. The cell
+    buffer starts empty: the driver's first answer asks for its path's exact size
+    (counted along the parent links), and the path is that whole new array.
     """
     h, w = occ.shape
     bad = 0
@@ -509,7 +525,7 @@ def _one_state(occ: Any, io: Any, sx: int, sy: int, gx: int, gy: int,
         qs[QS_GEN] = io[IO_GEN]
     return (bad, io[IO_S:IO_S + 1], io[IO_T:IO_T + 1], io[IO_CTR:IO_QS], qs,
             np.empty((1, 5), dtype=np.int64), np.empty((1, 3), dtype=np.float64),
-            np.empty((256, 2), dtype=np.int64), np.zeros(2, dtype=np.int64))
+            np.empty((0, 2), dtype=np.int64), np.zeros(2, dtype=np.int64))
 
 
 @njit(**_C)
@@ -519,9 +535,10 @@ def _one_answer(code: int, io: Any, qs: Any, out_i: Any, out_f: Any,
     io[IO_GEN] = qs[QS_GEN]
     if code != DONE:
         io[IO_NEED] = qs[QS_NEED]
-        return ONE_GROW, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+        return ONE_GROW, 0, 0, 0, np.nan, np.nan, 0.0, read_only(cells[:0])
     return (ONE_FOUND if out_i[0, 0] == FOUND else ONE_NO_PATH, out_i[0, 1], out_i[0, 2],
-            out_i[0, 3], out_f[0, 0], out_f[0, 1], out_f[0, 2], cells[: qs[QS_CELLS]])
+            out_i[0, 3], out_f[0, 0], out_f[0, 1], out_f[0, 2],
+            read_only(cells[: qs[QS_CELLS]]))
 
 
 @njit(**_C)
@@ -553,7 +570,7 @@ def jps_one(table: Any, occ: Any, g: Any, parent: Any, seen: Any, keys: Any, val
     bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
         occ, io, sx, sy, gx, gy, resume)
     if bad:
-        return bad, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+        return bad, 0, 0, 0, np.nan, np.nan, 0.0, read_only(cells[:0])
     fpar = par[1:2]
     ipar = np.empty(5, dtype=np.int64)
     for k in range(4):
@@ -591,7 +608,7 @@ def best_first_one(mask: Any, cost: Any, occ: Any, g: Any, parent: Any, seen: An
     bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
         occ, io, sx, sy, gx, gy, resume)
     if bad:
-        return bad, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+        return bad, 0, 0, 0, np.nan, np.nan, 0.0, read_only(cells[:0])
     fpar = par[1:5]
     ipar = np.empty(3, dtype=np.int64)
     ipar[0] = np.int64(par[6])
@@ -632,7 +649,7 @@ def bucket_first_one(mask: Any, cost: Any, occ: Any, g: Any, parent: Any, seen: 
     bad, starts, goals, ctr, qs, out_i, out_f, cells, offsets = _one_state(
         occ, io, sx, sy, gx, gy, resume)
     if bad:
-        return bad, 0, 0, 0, np.nan, np.nan, 0.0, cells[:0]
+        return bad, 0, 0, 0, np.nan, np.nan, 0.0, read_only(cells[:0])
     fpar = par[1:4]
     ipar = np.empty(3, dtype=np.int64)
     ipar[0] = np.int64(par[5])

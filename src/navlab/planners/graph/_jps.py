@@ -40,7 +40,8 @@ Compiled entries for a batch loop (all state in arrays, nothing Python-side):
 :func:`jps_query` (one query under a stamp the caller gives; grows the heap and the
 path buffer itself and returns them), :func:`jps_batch` (a loop over many queries,
 the reference use of :func:`jps_query`), :func:`jps_plan` (one query from Python:
-stamp, search, cells, cost and counters in one call).
+stamp, search, cells, cost and counters in one call). :func:`jps_cells` turns the
+parent links into cells, cost and length in one forward pass (every driver's path).
 
 The layout (padded flat grid, move masks, generation stamps, resumable chunks) and
 the counters are those of :mod:`navlab.planners.graph._core`.
@@ -732,12 +733,17 @@ def jps_path_length(parent, goal, wp):  # pragma: no cover - compiled
 
 
 @njit(**_C)
-def jps_cost_length(parent, goal, wp, diag):  # pragma: no cover - compiled
-    """Cost, length and cell count of the path to ``goal``, without writing its cells.
+def jps_cells(parent, goal, wp, diag, cells, at, write):  # pragma: no cover - compiled
+    """Cost, length and cell count of the path to ``goal``; with ``write``, its cells too.
 
-    The same additions in the same order as :func:`._core.path_summary` over the
-    path that :func:`jps_fill` writes (each link forwards: its diagonal run, then its
-    straight run), so the cost is equal to the bit; only the jump points are stored.
+    One forward pass over the parent links (jump points), each a diagonal run then a
+    straight run (the form of every link :func:`jps_search` makes): with ``write``,
+    the cells ``(x, y)``, root first, go into ``cells[at:at + count]`` (it needs
+    :func:`jps_path_length` rows from ``at``), each a step from the one before, so
+    there is no division per cell and no index array. The cost is summed move by move
+    from the start: the same additions in the same order as :func:`._core.path_summary`
+    over the path :func:`jps_fill` writes, so it is equal to the bit. Only the jump
+    points are stored.
     """
     m = 0
     x = goal
@@ -752,14 +758,20 @@ def jps_cost_length(parent, goal, wp, diag):  # pragma: no cover - compiled
     total = 0.0
     straight = 0
     diagonal = 0
+    ar = pts[0] // wp
+    ac = pts[0] - ar * wp
+    n = at
+    if write:
+        cells[n, 0] = ac - 1
+        cells[n, 1] = ar - 1
+    n += 1
     for j in range(1, m):
-        a = pts[j - 1]
         b = pts[j]
-        ar = a // wp
         br = b // wp
-        adr = br - ar if br > ar else ar - br
-        ac = a - ar * wp
         bc = b - br * wp
+        sr = 1 if br > ar else (-1 if br < ar else 0)
+        sc = 1 if bc > ac else (-1 if bc < ac else 0)
+        adr = br - ar if br > ar else ar - br
         adc = bc - ac if bc > ac else ac - bc
         nd = adr if adr < adc else adc
         ns = (adr if adr > adc else adc) - nd
@@ -767,9 +779,34 @@ def jps_cost_length(parent, goal, wp, diag):  # pragma: no cover - compiled
             total += diag
         for _ in range(ns):
             total += 1.0
+        if write:
+            r = ar
+            c = ac
+            for _ in range(nd):
+                r += sr
+                c += sc
+                cells[n, 0] = c - 1
+                cells[n, 1] = r - 1
+                n += 1
+            if adr > adc:
+                for _ in range(ns):
+                    r += sr
+                    cells[n, 0] = c - 1
+                    cells[n, 1] = r - 1
+                    n += 1
+            else:
+                for _ in range(ns):
+                    c += sc
+                    cells[n, 0] = c - 1
+                    cells[n, 1] = r - 1
+                    n += 1
+        else:
+            n += nd + ns
         diagonal += nd
         straight += ns
-    return total, straight + np.sqrt(2.0) * diagonal, straight + diagonal + 1
+        ar = br
+        ac = bc
+    return total, straight + np.sqrt(2.0) * diagonal, n - at
 
 
 @njit(**_C)
@@ -817,31 +854,6 @@ def jps_fill(parent, goal, wp, out):  # pragma: no cover - compiled
 
 
 @njit(**_C)
-def jps_trace(parent, goal, wp, diag):  # pragma: no cover - compiled
-    """The path to ``goal``: cells ``(x, y)``, cost and length (as ``_core.path_summary``)."""
-    m = jps_path_length(parent, goal, wp)
-    idx = np.empty(m, dtype=np.int64)
-    jps_fill(parent, goal, wp, idx)
-    cells = np.empty((m, 2), dtype=np.int64)
-    total = 0.0
-    straight = 0
-    diagonal = 0
-    for i in range(m):
-        r = idx[i] // wp
-        cells[i, 0] = idx[i] - r * wp - 1
-        cells[i, 1] = r - 1
-        if i > 0:
-            s = idx[i] - idx[i - 1]
-            if s == 1 or s == -1 or s == wp or s == -wp:
-                straight += 1
-                total += 1.0
-            else:
-                diagonal += 1
-                total += diag
-    return cells, total, straight + np.sqrt(2.0) * diagonal
-
-
-@njit(**_C)
 def next_gen(seen, gen):  # pragma: no cover - compiled
     """The next generation stamp after ``gen`` (by 2), clearing ``seen`` on wrap-around."""
     if gen >= np.uint32(0xFFFFFFF0):
@@ -886,23 +898,11 @@ def jps_path_cost(idx, m, wp, diag):  # pragma: no cover - compiled
 
 
 @njit(**_C)
-def jps_query(
+def jps_run(
     table, wp, diag, diag_k, esc, lim, margin, prune, start, goal,
-    g, parent, seen, gen, hkeys, hvals, ctr, scratch,
+    g, parent, seen, gen, hkeys, hvals, ctr,
 ):  # pragma: no cover - compiled
-    """One unbounded query, callable from compiled code: ``(status, hkeys, hvals, scratch, m)``.
-
-    The per-query entry for a compiled batch loop. All state lives in the arrays
-    passed in: ``g`` (float64), ``parent`` (int32), ``seen`` (uint32) of one slot
-    per padded cell, the heap ``hkeys`` (float64) / ``hvals`` (int32), ``ctr``
-    (int64, 6 or more slots), and ``scratch`` (int64) for the path. The caller gives
-    each query a fresh stamp ``gen`` (:func:`next_gen`, in compiled code too) and
-    nothing else needs resetting. The heap and the scratch buffer are grown here
-    when they are too small (a new array, returned: keep the returned ones for the
-    next query). On ``FOUND`` the path, padded indices root first, is
-    ``scratch[:m]`` (``m = 0`` otherwise); counters are in ``ctr`` (``ctr[1]``
-    expanded, ``ctr[2]`` generated, ``ctr[4]`` peak open).
-    """
+    """Begin a query and search to its end, growing the heap: ``(status, hkeys, hvals)``."""
     jps_begin(start, g, parent, seen, gen, hkeys, hvals, ctr)
     order = np.empty(1, dtype=np.int32)
     while True:
@@ -921,6 +921,29 @@ def jps_query(
                             False)
         if status != GROW:
             break
+    return status, hkeys, hvals
+
+
+@njit(**_C)
+def jps_query(
+    table, wp, diag, diag_k, esc, lim, margin, prune, start, goal,
+    g, parent, seen, gen, hkeys, hvals, ctr, scratch,
+):  # pragma: no cover - compiled
+    """One unbounded query, callable from compiled code: ``(status, hkeys, hvals, scratch, m)``.
+
+    The per-query entry for a compiled batch loop. All state lives in the arrays
+    passed in: ``g`` (float64), ``parent`` (int32), ``seen`` (uint32) of one slot
+    per padded cell, the heap ``hkeys`` (float64) / ``hvals`` (int32), ``ctr``
+    (int64, 6 or more slots), and ``scratch`` (int64) for the path. The caller gives
+    each query a fresh stamp ``gen`` (:func:`next_gen`, in compiled code too) and
+    nothing else needs resetting. The heap and the scratch buffer are grown here
+    when they are too small (a new array, returned: keep the returned ones for the
+    next query). On ``FOUND`` the path, padded indices root first, is
+    ``scratch[:m]`` (``m = 0`` otherwise); counters are in ``ctr`` (``ctr[1]``
+    expanded, ``ctr[2]`` generated, ``ctr[4]`` peak open).
+    """
+    status, hkeys, hvals = jps_run(table, wp, diag, diag_k, esc, lim, margin, prune, start,
+                                   goal, g, parent, seen, gen, hkeys, hvals, ctr)
     m = 0
     if status == FOUND:
         m = jps_path_length(parent, goal, wp)
@@ -988,27 +1011,13 @@ def jps_plan(
     """
     gen = next_gen(seen, gen)
     ctr = np.empty(6, dtype=np.int64)
-    scratch = np.empty(0, dtype=np.int64)
-    status, hkeys, hvals, scratch, m = jps_query(
-        table, wp, diag, diag_k, esc, lim, margin, prune, start, goal,
-        g, parent, seen, gen, hkeys, hvals, ctr, scratch)
-    cells = np.empty((m, 2), dtype=np.int64)
-    total = 0.0
-    straight = 0
-    diagonal = 0
-    for i in range(m):
-        x = scratch[i]
-        r = x // wp
-        cells[i, 0] = x - r * wp - 1
-        cells[i, 1] = r - 1
-        if i > 0:
-            d = x - scratch[i - 1]
-            if d == 1 or d == -1 or d == wp or d == -wp:
-                straight += 1
-                total += 1.0
-            else:
-                diagonal += 1
-                total += diag
-    cost = total if status == FOUND else np.inf
-    length = straight + np.sqrt(2.0) * diagonal
+    status, hkeys, hvals = jps_run(table, wp, diag, diag_k, esc, lim, margin, prune, start,
+                                   goal, g, parent, seen, gen, hkeys, hvals, ctr)
+    if status == FOUND:
+        cells = np.empty((jps_path_length(parent, goal, wp), 2), dtype=np.int64)
+        cost, length, _ = jps_cells(parent, goal, wp, diag, cells, 0, True)
+    else:
+        cells = np.empty((0, 2), dtype=np.int64)
+        cost = np.inf
+        length = 0.0
     return status, gen, hkeys, hvals, cells, cost, length, ctr[1], ctr[2], ctr[4]
