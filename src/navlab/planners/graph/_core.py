@@ -742,12 +742,11 @@ def fill_segments(jumps, wp):  # pragma: no cover - compiled
 
 
 @njit(**_C)
-def trace_summary(parent, node, wp, diag, cost, has_cost, segments):  # pragma: no cover
-    """The path to ``node`` along ``parent`` links: cells, cost and length, in one call.
+def parent_chain(parent, node):  # pragma: no cover - compiled
+    """The chain of ``parent`` links from the root to ``node`` (int64, root first).
 
-    ``segments``: the links join jump points, and the cells between are filled in.
-    The parent chain is walked twice (to size the array, then to fill it root
-    first), so nothing proportional to the map is allocated.
+    Walked twice (to size the array, then to fill it from the end), so nothing
+    proportional to the map is allocated.
     """
     n = 0
     x = node
@@ -759,6 +758,16 @@ def trace_summary(parent, node, wp, diag, cost, has_cost, segments):  # pragma: 
     for i in range(n - 1, -1, -1):
         chain[i] = x
         x = parent[x]
+    return chain
+
+
+@njit(**_C)
+def trace_summary(parent, node, wp, diag, cost, has_cost, segments):  # pragma: no cover
+    """The path to ``node`` along ``parent`` links: cells, cost and length, in one call.
+
+    ``segments``: the links join jump points, and the cells between are filled in.
+    """
+    chain = parent_chain(parent, node)
     if segments:
         chain = fill_segments(chain, wp)
     return path_summary(chain, wp, diag, cost, has_cost)

@@ -65,6 +65,7 @@ from navlab.planners.graph._core import (
     heap_pop,
     heap_push,
     heuristic,
+    parent_chain,
 )
 
 # Direction indices (see _core.DR / _core.DC): E=0, W=1, S=2, N=3, SE=4, SW=5, NE=6, NW=7.
@@ -745,16 +746,8 @@ def jps_cells(parent, goal, wp, diag, cells, at, write):  # pragma: no cover - c
     over the path :func:`jps_fill` writes, so it is equal to the bit. Only the jump
     points are stored.
     """
-    m = 0
-    x = goal
-    while x >= 0:
-        m += 1
-        x = parent[x]
-    pts = np.empty(m, dtype=np.int64)
-    x = goal
-    for i in range(m - 1, -1, -1):
-        pts[i] = x
-        x = parent[x]
+    pts = parent_chain(parent, goal)
+    m = pts.shape[0]
     total = 0.0
     straight = 0
     diagonal = 0
