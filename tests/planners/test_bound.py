@@ -17,7 +17,6 @@ from navlab import (
     GoalInvalid,
     GridMap,
     InvalidOption,
-    MoveModel,
     Planner,
     StartInvalid,
     UnknownAlgorithm,
@@ -25,7 +24,8 @@ from navlab import (
     plan_many,
     registry,
 )
-from navlab.planners.graph.space import grid_graph
+from navlab.planners.graph import _batch
+from navlab.planners.graph.space import Workspace
 from tests.planners.test_graph_search import MODELS
 from tests.reference import assert_valid_path, free_cells
 
@@ -191,28 +191,48 @@ def test_planner_with_a_budget_or_record_uses_the_chunked_driver():
     assert rec.expansion_order is not None and len(rec.expansion_order) == rec.expanded
 
 
-def test_planner_plan_grows_resumes_and_shares_the_workspace_stamp():
-    # An open 300x120 map: Dijkstra's and zero-heuristic A*'s frontiers outgrow the first
-    # heap and bucket buffers inside one Planner.plan call (the compiled entry returns,
-    # the buffer grows, the query resumes), and the paths outgrow the first cell buffer.
-    # The queries alternate with navlab.plan and plan_many on the same map, which borrow
-    # the same workspaces: a generation stamp out of step between them would let one
-    # query see another's cells as already seen (wrong costs or no path).
-    occ = np.zeros((120, 300), bool)
-    occ[10:110, 150] = True  # a wall, so that the paths are not straight lines
-    grid = GridMap.from_occupancy(occ)
-    S = [(0, 0), (299, 119), (75, 60), (3, 100)]
-    G = [(299, 119), (0, 0), (0, 119), (290, 5)]
+def test_planner_plan_grows_resumes_and_shares_the_workspace_stamp(monkeypatch):
+    # An open 700x400 map: Dijkstra's and 4-connected A*'s frontiers outgrow the first
+    # bucket buffers, and A* without tie-breaking its first heap, inside one Planner.plan
+    # call (the compiled entry returns,
+    # the buffer grows, the query resumes: counted below), after a short query has set
+    # up the compiled entry point. The queries alternate with navlab.plan and plan_many
+    # on the same map, which borrow the same workspaces: a generation stamp out of step
+    # between them would let one query see another's cells as already seen (wrong costs
+    # or no path).
+    occ = np.zeros((400, 700), bool)
+    occ[10:390, 350] = True  # a wall, so that the paths are not straight lines
+    S = [(0, 0), (699, 399), (175, 200), (3, 350)]
+    G = [(699, 399), (0, 0), (0, 399), (690, 5)]
     configs = (("dijkstra", {}), ("astar", {"heuristic": "zero"}),
                ("astar", {"connectivity": 4, "heuristic": "manhattan"}), ("jps", {}),
                ("astar", {"tie_break": "none"}))
-    planners = [(alg, opts, Planner(grid, alg, **opts)) for alg, opts in configs]
-    for rnd in range(2):
-        for alg, opts, p in planners:
+    grown = []
+    def counting(name):
+        method = getattr(Workspace, name)
+
+        def counted(self, *args):
+            grown.append(name)
+            return method(self, *args)
+        return counted
+
+    for name in ("grow_heap", "grow_buckets"):
+        monkeypatch.setattr(Workspace, name, counting(name))
+    for alg, opts in configs:
+        grid = GridMap.from_occupancy(occ)  # a map of its own: fresh workspaces
+        p = Planner(grid, alg, **opts)
+        p.plan((0, 0), (1, 1))  # a short query first: the compiled entry set up
+        p.plan((0, 0), (1, 0))
+        if hasattr(_batch.jps_one, "overloads"):  # numba exposes its overloads: the
+            assert p._engine._one is not p._engine._dispatcher  # entry point is in use
+        del grown[:]
+        p.plan(S[0], G[0])  # the first long query: on this map's fresh workspace
+        planner_grew = set(grown)
+        for rnd in range(2):
             longest = 0
             for s, g in zip(S, G, strict=True):
-                ref = plan(grid, s, g, alg, **opts)
                 one = p.plan(s, g) if rnd == 0 else p.plan(np.array(s), (float(g[0]), g[1]))
+                ref = plan(grid, s, g, alg, **opts)
                 assert (one.found, one.cost, one.length, one.expanded, one.generated,
                         one.max_frontier) == (ref.found, ref.cost, ref.length, ref.expanded,
                                               ref.generated, ref.max_frontier)
@@ -222,10 +242,11 @@ def test_planner_plan_grows_resumes_and_shares_the_workspace_stamp():
                 assert not one.path.flags.writeable
                 b = plan_many(grid, [s], [g], alg, **opts)
                 _same(ref, b, 0)
-            assert longest > 256  # the entry's first cell buffer did grow
-    spare = [ws for m in (MoveModel(), MoveModel(connectivity=4))
-             for ws in grid_graph(grid, m)._spare]
-    assert max(ws.keys.shape[0] for ws in spare) > 1024  # the heap did grow
+            assert longest > 256  # long paths (the entry sizes each path's array)
+        if alg == "dijkstra" or opts.get("connectivity") == 4:
+            assert "grow_buckets" in planner_grew  # inside Planner.plan
+        if opts.get("tie_break") == "none":
+            assert "grow_heap" in planner_grew
 
 
 def test_planner_plan_refuses_bad_endpoints_like_plan():

@@ -40,6 +40,11 @@ from navlab.planners.api import _split_options
 from navlab.planners.graph import _batch
 from navlab.planners.graph.space import Workspace
 
+_new = object.__new__
+_setattr = object.__setattr__
+_FOUND = PlanStatus.FOUND
+_NO_PATH = PlanStatus.NO_PATH
+
 __all__ = ["BatchResult", "Planner", "plan_many"]
 
 _STATUS = {0: PlanStatus.FOUND, 1: PlanStatus.NO_PATH}
@@ -128,6 +133,9 @@ class _Engine:
         diag = float(graph.moves.diagonal_cost)
         lead = [diag, *fpar] if kind == "jps" else [diag, *fpar, int(graph.has_cost)]
         self.par = np.array([*lead, *ipar], dtype=np.float64)
+        self._dispatcher = {"jps": _batch.jps_one, "heap": _batch.best_first_one,
+                            "bucket": _batch.bucket_first_one}[kind]
+        self._one: Any = self._dispatcher
 
     def template(self, algorithm: str) -> dict[str, Any]:
         """The fields of this engine's :class:`PlanResult` that are the same every query."""
@@ -165,7 +173,9 @@ class _Engine:
         ``ONE_BAD_GOAL`` (the endpoints are checked in the compiled call). The entries
         (``_batch.jps_one`` and kin) take the endpoints as scalars, the workspace's
         arrays and its state block, and the engine's parameters, so that a call passes
-        few arguments and nothing is written into arrays from here.
+        few arguments and nothing is written into arrays from here. After the first
+        call the engine calls the compiled overload's entry point directly (see
+        :func:`_entry_point`).
         """
         gr = self.graph
         # the borrow of graph.workspaces(1), inlined (list.pop/append are atomic)
@@ -174,32 +184,47 @@ class _Engine:
             ws = spare.pop()
         except IndexError:
             ws = Workspace(gr.n)
+        fn = self._one
         try:
             kind = self.kind
             resume = False
             while True:
                 if kind == "jps":
-                    ans = _batch.jps_one(self.table, self.occ, ws.g, ws.parent, ws.seen,
-                                         ws.keys, ws.vals, ws.state, self.par, sx, sy, gx, gy,
-                                         resume)
+                    ans = fn(self.table, self.occ, ws.g, ws.parent, ws.seen, ws.keys, ws.vals,
+                             ws.state, self.par, sx, sy, gx, gy, resume)
                 elif kind == "heap":
-                    ans = _batch.best_first_one(gr.mask, gr.cost, self.occ, ws.g, ws.parent,
-                                                ws.seen, ws.keys, ws.vals, ws.sec, ws.pos,
-                                                ws.state, self.par, sx, sy, gx, gy, resume)
+                    ans = fn(gr.mask, gr.cost, self.occ, ws.g, ws.parent, ws.seen, ws.keys,
+                             ws.vals, ws.sec, ws.pos, ws.state, self.par, sx, sy, gx, gy,
+                             resume)
                 else:
                     heads, node, nxt = ws.buckets(64)
-                    ans = _batch.bucket_first_one(gr.mask, gr.cost, self.occ, ws.g, ws.parent,
-                                                  ws.seen, heads, node, nxt, ws.state,
-                                                  self.par, sx, sy, gx, gy, resume)
+                    ans = fn(gr.mask, gr.cost, self.occ, ws.g, ws.parent, ws.seen, heads, node,
+                             nxt, ws.state, self.par, sx, sy, gx, gy, resume)
                 if ans[0] != _batch.ONE_GROW:
-                    return ans
+                    break
                 if kind == "bucket":
                     ws.grow_buckets(int(ws.state[_batch.IO_NEED]))
                 else:
                     ws.grow_heap()
                 resume = True
+            if fn is self._dispatcher:  # compiled for these types now: its entry point
+                self._one = _entry_point(fn, self._one_args(ws))
         finally:
             spare.append(ws)
+        return ans
+
+    def _one_args(self, ws: Workspace) -> tuple[Any, ...]:
+        """A one-query entry's arguments (endpoints and ``resume`` as placeholders)."""
+        gr = self.graph
+        ends = (0, 0, 0, 0, False)
+        if self.kind == "jps":
+            return (self.table, self.occ, ws.g, ws.parent, ws.seen, ws.keys, ws.vals,
+                    ws.state, self.par, *ends)
+        if self.kind == "heap":
+            return (gr.mask, gr.cost, self.occ, ws.g, ws.parent, ws.seen, ws.keys, ws.vals,
+                    ws.sec, ws.pos, ws.state, self.par, *ends)
+        return (gr.mask, gr.cost, self.occ, ws.g, ws.parent, ws.seen, *ws.buckets(64),
+                ws.state, self.par, *ends)
 
     def _drive(self, ws: Any, s: Any, t: Any, ipar: Any, ctr: Any, qs: Any, out_i: Any,
                out_f: Any, cells: Any, offsets: Any) -> Any:
@@ -236,6 +261,26 @@ class _Engine:
                 ws.grow_buckets(int(qs[_batch.QS_NEED]))
             else:
                 ws.grow_heap()
+
+
+def _entry_point(dispatcher: Any, args: tuple[Any, ...]) -> Any:
+    """The compiled entry point of ``dispatcher``'s overload for ``args``' types.
+
+    numba's dispatcher works out the types of every argument on every call (about
+    0.1 us per array) to choose an overload; an engine's arguments always have the
+    same types (its own arrays, and a workspace's, whose dtypes and shapes never
+    change; Python ints and a bool), so after the first call the engine calls that
+    overload's entry point, which unboxes the same arguments without the lookup.
+    Where numba does not expose it (``Dispatcher.overloads``, ``entry_point``), or
+    the types are not those of exactly one overload, the dispatcher itself.
+    """
+    try:
+        import numba
+
+        sig = tuple(numba.typeof(a) for a in args)
+        return dispatcher.overloads[sig].entry_point
+    except Exception:
+        return dispatcher
 
 
 def _engine_for(spec: registry.PlannerSpec, problem: Problem, taken: dict[str, Any],
@@ -368,11 +413,9 @@ class Planner:
         if code > _batch.ONE_NO_PATH:  # an endpoint off the map or blocked
             Problem(self.grid, (sx, sy), (gx, gy), self.moves)  # raises, naming it
             raise AssertionError(f"endpoints {(sx, sy)}, {(gx, gy)} refused but valid")
-        # PlanResult._build's result, from a template of the fields that never change
-        # (a dict update is cheaper than a call with sixteen keywords)
-        r = object.__new__(PlanResult)
-        d = r.__dict__
-        d.update(eng._template or eng.template(self.spec.name))
+        # PlanResult._build's result, from a copy of a template of the fields that never
+        # change (a dict copy and a few items: cheaper than a call with sixteen keywords)
+        d = (eng._template or eng.template(self.spec.name)).copy()
         d["options"] = dict(d["options"])
         d["start"] = (sx, sy)
         d["goal"] = (gx, gy)
@@ -381,12 +424,14 @@ class Planner:
         d["max_frontier"] = frontier
         d["time_ms"] = time_ms
         if code == _batch.ONE_FOUND:
-            d["status"] = PlanStatus.FOUND
-            d["path"] = cells
+            d["status"] = _FOUND
+            d["path"] = cells  # not writeable (the entry returns it typed read-only)
             d["cost"] = cost
             d["length"] = length
         else:
-            d["status"] = PlanStatus.NO_PATH
+            d["status"] = _NO_PATH
+        r = _new(PlanResult)
+        _setattr(r, "__dict__", d)  # (a frozen dataclass: past its __setattr__)
         return r
 
     # --------------------------------------------------------------- many queries
