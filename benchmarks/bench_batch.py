@@ -5,8 +5,9 @@
                                      [--json FILE]
 
 On the MovingAI maps of issue 15 (all scenario lines of each file, or the first
-``--limit``), every query is answered four ways, each repeated ``--repeat`` times (the
-median of the repeats' means is quoted):
+``--limit``), every query is answered four ways, in rounds (each round measures every
+figure once, each a pass over the queries of a quarter-second at least; at least
+``--repeat`` rounds, and 1.5 s per map; the median of the rounds is quoted):
 
 * ``navlab.plan(grid, s, g, alg)``, the one-call API (Python time around the call);
 * ``Planner(grid, alg).plan(s, g)``, a planner bound to the map (Python time around
@@ -31,6 +32,7 @@ import os
 import statistics
 import sys
 import time
+from functools import partial
 from pathlib import Path
 
 import numpy as np
@@ -63,36 +65,49 @@ ISSUE_NAVLAB = {
 BATCH_X, CALL_X, ASTAR_X = 1.5, 3.0, 1.5
 
 
-#: Each measurement repeats until it has taken this long (and at least --repeat times),
-#: so that the small maps' sub-second passes are not one noisy moment.
+#: A round measures every figure of a map once (A* and JPS, each through navlab.plan,
+#: Planner.plan and plan_many), each pass repeated until it has taken this long; rounds
+#: repeat (at least --repeat times) until the map has taken MIN_SECONDS. The figures of
+#: one round are minutes apart at most, so the machine factor (navlab's A* call against
+#: the issue's day) is taken per round and the scaled ratios are medians over rounds.
+PASS_SECONDS = 0.25
 MIN_SECONDS = 1.5
 
 
-def per_call(fn, queries, repeat: int) -> float:
-    """Median over repeats of the mean ms per call."""
-    means: list[float] = []
+def per_call(fn, queries) -> float:
+    """Mean ms per call over passes through ``queries`` lasting PASS_SECONDS at least."""
+    calls = 0
     spent = 0.0
-    while len(means) < repeat or spent < MIN_SECONDS:
+    while calls == 0 or spent < PASS_SECONDS:
         t0 = time.perf_counter()
         for s, g in queries:
             fn(s, g)
-        dt = time.perf_counter() - t0
-        spent += dt
-        means.append(dt * 1e3 / len(queries))
-    return statistics.median(means)
+        spent += time.perf_counter() - t0
+        calls += len(queries)
+    return spent * 1e3 / calls
 
 
-def batch(grid, S, G, alg, repeat: int, workers: int = 1):
+def batch(grid, S, G, alg, workers: int = 1):
+    """plan_many's wall ms per query and mean kernel ms, passes of PASS_SECONDS at least."""
     walls: list[float] = []
     kernels: list[float] = []
     res = None
     spent = 0.0
-    while len(walls) < repeat or spent < MIN_SECONDS:
+    while not walls or spent < PASS_SECONDS:
         res = plan_many(grid, S, G, alg, workers=workers)
         spent += res.wall_ms / 1e3
         walls.append(res.wall_ms / len(S))
         kernels.append(float(res.time_ms.mean()))
-    return statistics.median(walls), statistics.median(kernels), res
+    return statistics.fmean(walls), statistics.fmean(kernels), res
+
+
+def rounds(measure, repeat: int) -> list[dict[str, float]]:
+    """``measure()`` (one round's figures) at least ``repeat`` times and MIN_SECONDS."""
+    out = []
+    t0 = time.perf_counter()
+    while len(out) < repeat or time.perf_counter() - t0 < MIN_SECONDS:
+        out.append(measure())
+    return out
 
 
 def main() -> int:
@@ -111,7 +126,7 @@ def main() -> int:
         print(f"no MovingAI data at {DATA} (the repo's ../shared)", file=sys.stderr)
         return 2
     print(f"navlab {navlab.__version__}, {os.cpu_count()} cores; times are mean ms per query,"
-          f" median of {args.repeat} repeats")
+          f" median of at least {args.repeat} rounds")
     print("Warthog is not installable here from a package registry: its columns are "
           "issue 15's figures (same machine type), not measured in this run.")
     if args.limit:
@@ -134,21 +149,44 @@ def main() -> int:
         opt = np.array([s.optimal for s in scen])
         q = [(tuple(map(int, a)), tuple(map(int, b))) for a, b in zip(S, G, strict=True)]
         row: dict[str, float] = {"queries": len(q)}
+        planners = {}
         for alg in ("astar", "jps"):
             plan(grid, *q[0], alg)  # compile / load, build the map's tables
-            p = Planner(grid, alg)
+            p = planners[alg] = Planner(grid, alg)
             p.plan(*q[0])  # answered the planner's own way; sets up the compiled entry
             p.plan(*q[0])  # loads the compiled one-query entry (outside the timing)
             plan_many(grid, S[:2], G[:2], alg)
-            row[f"{alg}_plan_ms"] = per_call(lambda s, g, a=alg, m=grid: plan(m, s, g, a), q,
-                                             args.repeat)
-            row[f"{alg}_planner_ms"] = per_call(p.plan, q, args.repeat)
-            wall, kern, res = batch(grid, S, G, alg, args.repeat)
-            row[f"{alg}_batch_ms"] = wall
-            row[f"{alg}_kernel_ms"] = kern
+        results = {}
+
+        def one_round(grid=grid, q=q, S=S, G=G, planners=planners, results=results):
+            fig = {}
+            for alg in ("astar", "jps"):
+                fig[f"{alg}_plan_ms"] = per_call(partial(plan, grid, algorithm=alg), q)
+                fig[f"{alg}_planner_ms"] = per_call(planners[alg].plan, q)
+                fig[f"{alg}_batch_ms"], fig[f"{alg}_kernel_ms"], results[alg] = batch(
+                    grid, S, G, alg)
+            return fig
+
+        per_round = rounds(one_round, args.repeat)
+        for key in per_round[0]:
+            row[key] = statistics.median(r[key] for r in per_round)
+        row["rounds"] = len(per_round)
+        for alg in ("astar", "jps"):
+            res = results[alg]
             optimal = bool(res.found.all() and np.allclose(res.cost, opt, rtol=0, atol=1e-6))
             row[f"{alg}_optimal"] = optimal
             ok_all &= optimal
+        if name in ISSUE_NAVLAB and not args.limit:
+            # the machine factor of each round, and that round's scaled ratios
+            wa_, _, wj_ = WARTHOG[name]
+            ks = [r["astar_plan_ms"] / ISSUE_NAVLAB[name][0] for r in per_round]
+            row["machine_factors"] = ks
+            row["scaled_call_w"] = [r["jps_planner_ms"] / (wj_ * k)
+                                    for r, k in zip(per_round, ks, strict=True)]
+            row["scaled_batch_w"] = [r["jps_batch_ms"] / (wj_ * k)
+                                     for r, k in zip(per_round, ks, strict=True)]
+            row["scaled_astar_w"] = [wa_ * k / r["astar_batch_ms"]
+                                     for r, k in zip(per_round, ks, strict=True)]
         wa, wname, wj = WARTHOG.get(name, (float("nan"), "?", float("nan")))
         row.update(warthog_astar_ms=wa, warthog_jps=wname, warthog_jps_ms=wj)
         print(f"{name:<16}{len(q):>6} | {row['astar_plan_ms']:8.4f} {row['astar_batch_ms']:9.4f}"
@@ -170,16 +208,24 @@ def main() -> int:
 
     # the machine today against the day of the issue's figures: navlab's own A* call
     print("\nThe machine against the day of issue 15's figures (navlab A* per call, this run"
-          " / the issue's), and the JPS ratios with Warthog's times scaled by it:")
+          " / the issue's), taken per round, and each round's ratios with Warthog's times "
+          "scaled by it (median over rounds, and their range):")
     for name, r in rows.items():
-        if name not in ISSUE_NAVLAB or args.limit:
+        if "machine_factors" not in r:
             continue
-        k = r["astar_plan_ms"] / ISSUE_NAVLAB[name][0]
-        r["machine_factor"] = k
-        wj = r["warthog_jps_ms"] * k
-        print(f"  {name:<16} factor {k:5.2f}  JPS call/W {r['jps_planner_ms'] / wj:6.2f}x  "
-              f"batch/W {r['jps_batch_ms'] / wj:6.2f}x  A* W/batch "
-              f"{r['warthog_astar_ms'] * k / r['astar_batch_ms']:5.2f}x")
+        ks = r["machine_factors"]
+        r["machine_factor"] = statistics.median(ks)
+
+        def fmt(vals):
+            return f"{statistics.median(vals):5.2f}x ({min(vals):.2f}-{max(vals):.2f})"
+        print(f"  {name:<16} factor {statistics.median(ks):4.2f} ({min(ks):.2f}-{max(ks):.2f},"
+              f" {len(ks)} rounds)  JPS call/W {fmt(r['scaled_call_w'])}  batch/W "
+              f"{fmt(r['scaled_batch_w'])}  A* W/batch {fmt(r['scaled_astar_w'])}")
+        met = [statistics.median(r["scaled_astar_w"]) >= ASTAR_X,
+               statistics.median(r["scaled_call_w"]) <= CALL_X,
+               statistics.median(r["scaled_batch_w"]) <= BATCH_X]
+        print(f"  {'':<16} scaled: A* {'met' if met[0] else 'NOT met':8} JPS call "
+              f"{'met' if met[1] else 'NOT met':8} JPS batch {'met' if met[2] else 'NOT met'}")
 
     # threads: 1 vs 2 workers on the maps with the longest queries
     print("\nplan_many workers (A*, wall ms per query, median of repeats):")
@@ -189,8 +235,11 @@ def main() -> int:
         scen = navlab.read_scenarios(DATA / f"{name}.map.scen")[:: max(args.every, 1)]
         S = np.array([s.start for s in scen], dtype=np.int64)
         G = np.array([s.goal for s in scen], dtype=np.int64)
-        w1 = batch(grid, S, G, "astar", args.repeat, 1)[0]
-        w2 = batch(grid, S, G, "astar", args.repeat, 2)[0]
+        pairs = rounds(lambda grid=grid, S=S, G=G: {
+            "w1": batch(grid, S, G, "astar", 1)[0], "w2": batch(grid, S, G, "astar", 2)[0]},
+            args.repeat)
+        w1 = statistics.median(r["w1"] for r in pairs)
+        w2 = statistics.median(r["w2"] for r in pairs)
         par[name] = {"workers1_ms": w1, "workers2_ms": w2, "speedup": w1 / w2}
         print(f"  {name:<16} 1 worker {w1:.4f}  2 workers {w2:.4f}  speed-up {w1 / w2:.2f}x "
               f"(target >= 1.7x on 2 free cores)")
