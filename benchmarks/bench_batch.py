@@ -39,6 +39,7 @@ import numpy as np
 
 import navlab
 from navlab import Planner, plan, plan_many
+from navlab.planners.api import plan_unbound
 
 DATA = Path(__file__).resolve().parent.parent.parent / "shared" / "data" / "movingai"
 
@@ -53,8 +54,9 @@ WARTHOG = {
     "Berlin_0_256": (0.675, "jps2+", 0.0079),
 }
 #: Issue 15's navlab figures on the same lines (mean ms per query): the A* call, and
-#: the JPS call. Today's navlab A* against its A* figure is the machine's speed factor
-#: against the day the Warthog figures were taken.
+#: the JPS call. Today's navlab A* through the planner's own function (plan_unbound, the
+#: code those calls ran) against its A* figure is the machine's speed factor against
+#: the day the Warthog figures were taken.
 ISSUE_NAVLAB = {
     "orz900d": (3.90, 0.202), "64room_005": (4.12, 0.0379), "den312d": (0.069, 0.0298),
     "brc000d": (0.415, 0.0584), "maze512-1-9": (3.81, 1.89),
@@ -159,7 +161,11 @@ def main() -> int:
         results = {}
 
         def one_round(grid=grid, q=q, S=S, G=G, planners=planners, results=results):
-            fig = {}
+            # the yardstick: A* through the planner's own function per query, the code
+            # that the issue's "navlab A* call" timed (navlab.plan now answers through a
+            # bound planner, tens of microseconds cheaper per call on the small maps)
+            fig = {"astar_unbound_ms": per_call(partial(plan_unbound, grid, algorithm="astar"),
+                                                q)}
             for alg in ("astar", "jps"):
                 fig[f"{alg}_plan_ms"] = per_call(partial(plan, grid, algorithm=alg), q)
                 fig[f"{alg}_planner_ms"] = per_call(planners[alg].plan, q)
@@ -179,7 +185,7 @@ def main() -> int:
         if name in ISSUE_NAVLAB and not args.limit:
             # the machine factor of each round, and that round's scaled ratios
             wa_, _, wj_ = WARTHOG[name]
-            ks = [r["astar_plan_ms"] / ISSUE_NAVLAB[name][0] for r in per_round]
+            ks = [r["astar_unbound_ms"] / ISSUE_NAVLAB[name][0] for r in per_round]
             row["machine_factors"] = ks
             row["scaled_call_w"] = [r["jps_planner_ms"] / (wj_ * k)
                                     for r, k in zip(per_round, ks, strict=True)]
@@ -207,9 +213,10 @@ def main() -> int:
               f"{'met' if met[1] else 'NOT met':8} JPS batch {'met' if met[2] else 'NOT met'}")
 
     # the machine today against the day of the issue's figures: navlab's own A* call
-    print("\nThe machine against the day of issue 15's figures (navlab A* per call, this run"
-          " / the issue's), taken per round, and each round's ratios with Warthog's times "
-          "scaled by it (median over rounds, and their range):")
+    print("\nThe machine against the day of issue 15's figures (navlab A* per call through"
+          " the planner's own function, plan_unbound, this run / the issue's), taken per "
+          "round, and each round's ratios with Warthog's times scaled by it (median over "
+          "rounds, and their range):")
     for name, r in rows.items():
         if "machine_factors" not in r:
             continue

@@ -1,12 +1,16 @@
 """Planner and plan_many give navlab.plan's answers (tests the compiled batch drivers).
 
-The reference is ``navlab.plan`` query by query (itself tested against scipy's
-Dijkstra and MovingAI's published optima), and the optima of MovingAI's scenario files.
+The reference is the planners' own functions query by query (``plan_unbound``, what
+``navlab.plan`` runs without a bound planner; tested against scipy's Dijkstra and
+MovingAI's published optima), and the optima of MovingAI's scenario files.
+``navlab.plan`` itself now answers through a planner bound to the map: it is checked
+against ``plan_unbound`` here too.
 """
 
 from __future__ import annotations
 
 import math
+import re
 
 import numpy as np
 import pytest
@@ -20,10 +24,12 @@ from navlab import (
     Planner,
     StartInvalid,
     UnknownAlgorithm,
-    plan,
     plan_many,
     registry,
 )
+from navlab import plan as plan_bound
+from navlab.planners.api import plan_unbound as plan  # the reference: no bound planner
+from navlab.planners.bound import PLANNERS_PER_MAP, _bound
 from navlab.planners.graph import _batch
 from navlab.planners.graph.space import Workspace
 from tests.planners.test_graph_search import MODELS
@@ -269,3 +275,72 @@ def test_planner_plan_refuses_bad_endpoints_like_plan():
         r = p.plan((np.int32(0), np.int64(1)), (True, 3))  # as Problem takes them
         ref = plan(grid, (0, 1), (1, 3), alg)
         assert (r.start, r.goal, r.cost) == ((0, 1), (1, 3), ref.cost)
+
+
+def _equal_results(a, b):
+    """Every field of two PlanResults equal (the path cell by cell, the time apart)."""
+    da, db = dict(a.__dict__), dict(b.__dict__)
+    pa, pb = da.pop("path"), db.pop("path")
+    da.pop("time_ms")
+    db.pop("time_ms")
+    assert da == db
+    assert pa.tolist() == pb.tolist() and pa.dtype == pb.dtype
+    assert not pa.flags.writeable and not pb.flags.writeable
+
+
+@settings(max_examples=40, deadline=None)
+@given(case=batches(), algorithm=st.sampled_from((*COMPILED, "bfs", "bidirectional")),
+       options=st.sampled_from([{}, {"heuristic": "manhattan"}, {"weight": 2.0},
+                                {"tie_break": "depth"}, {"foo_not_taken": 1}]))
+def test_plan_through_the_bound_planner_equals_the_planners_own_function(
+        case, algorithm, options):
+    grid, starts, goals, model = case
+    opts = {**model, **options}
+    if algorithm == "jps" and (model["connectivity"] != 8 or model["corner_cutting"]
+                               or not 1 < model["diagonal_cost"] < 2):
+        return
+    try:
+        plan(grid, starts[0], goals[0], algorithm, **opts)
+    except InvalidOption as exc:  # an option no planner takes: the same error
+        with pytest.raises(InvalidOption, match=re.escape(str(exc))):
+            plan_bound(grid, starts[0], goals[0], algorithm, **opts)
+        return
+    for _ in range(2):  # the first call sets the bound planner up, the next use it
+        for s, g in zip(starts, goals, strict=True):
+            _equal_results(plan_bound(grid, s, g, algorithm, **opts),
+                           plan(grid, s, g, algorithm, **opts))
+    bound = _bound(grid, algorithm, opts, cached_only=True)
+    # navlab.plan answers through it where it has a compiled engine, directly otherwise
+    assert bound._checked and (bound._engine is not None) == (algorithm in COMPILED)
+
+
+def test_plan_with_a_budget_record_or_odd_options_runs_directly():
+    occ = np.zeros((30, 30), bool)
+    occ[5:25, 15] = True
+    grid = GridMap.from_occupancy(occ)
+    plan_bound(grid, (0, 0), (29, 29))  # the bound planner is set up
+    assert _bound(grid, "astar", {})._engine is not None
+    r = plan_bound(grid, (0, 0), (29, 29), max_expansions=5)
+    assert r.status.name == "EXPANSION_LIMIT" and r.expanded == 5
+    rec = plan_bound(grid, (0, 0), (29, 29), record=True)
+    assert rec.found and len(rec.expansion_order) == rec.expanded
+    with pytest.raises(InvalidOption, match="heuristic"):  # not hashable: no key, same error
+        plan_bound(grid, (0, 0), (29, 29), heuristic=["octile"])
+    with pytest.raises(StartInvalid):
+        plan_bound(grid, (15, 10), (29, 29))  # on the wall: refused through the bound one
+    # at most PLANNERS_PER_MAP bound planners per map; beyond, plan runs directly
+    for k in range(PLANNERS_PER_MAP + 3):
+        w = 1.0 + k / 10
+        _equal_results(plan_bound(grid, (0, 0), (29, 29), weight=w),
+                       plan(grid, (0, 0), (29, 29), weight=w))
+    assert sum(1 for k in grid._cache if k[0] == "planner") == PLANNERS_PER_MAP
+    assert _bound(grid, "astar", {"weight": 99.0}, cached_only=True) is None
+    b = plan_many(grid, [(0, 0)], [(29, 29)], weight=99.0)  # a planner of its own
+    assert b.found[0] and sum(1 for k in grid._cache if k[0] == "planner") == PLANNERS_PER_MAP
+    # 1 and 1.0 are different keys (the results' options keep the type given)
+    g2 = GridMap.from_occupancy(occ)
+    assert plan_bound(g2, (0, 0), (29, 29), weight=1).options["weight"] == 1
+    r = plan_bound(g2, (0, 0), (29, 29), weight=1.0)
+    assert type(r.options["weight"]) is float
+    with pytest.raises(UnknownAlgorithm):
+        plan_bound(grid, (0, 0), (1, 1), "no-such-planner")

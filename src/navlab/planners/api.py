@@ -13,7 +13,7 @@ from navlab.core.problem import SQRT2, MoveModel, Problem
 from navlab.core.result import PlanResult
 from navlab.planners import registry
 
-__all__ = ["MOVE_OPTIONS", "compare", "plan", "planner_options"]
+__all__ = ["MOVE_OPTIONS", "compare", "plan", "plan_unbound", "planner_options"]
 
 MOVE_OPTIONS = ("connectivity", "diagonal_cost", "corner_cutting")
 
@@ -133,6 +133,15 @@ def plan(
     UnknownAlgorithm, InvalidOption
         A bad name or option value.
 
+    Notes
+    -----
+    Without a budget or ``record``, the query goes through a :class:`navlab.Planner`
+    bound to the map and these options, kept on the map (which is immutable) from
+    the first such call: the same answers as the planner's own function
+    (:func:`plan_unbound`), at the cost of one :meth:`navlab.Planner.plan` call
+    (tens of microseconds less per query than resolving the options and the planner
+    again). Keep a :class:`navlab.Planner` yourself to skip even the look-up.
+
     Examples
     --------
     >>> import numpy as np
@@ -143,6 +152,47 @@ def plan(
     (True, 6.2426, 6)
     >>> plan(grid, (0, 0), (5, 3), algorithm="bfs", connectivity=4).cost
     8.0
+    """
+    if budget is None and max_expansions is None and time_limit is None and not record:
+        # the map's bound planner for these options (built on the first such call):
+        # the same answers, without resolving the options and the planner every call
+        bound = _bound_planner()(grid, algorithm, options, cached_only=True)
+        if bound is not None and (bound._engine is not None or not bound._checked):
+            return bound.plan(start, goal)
+    return plan_unbound(grid, start, goal, algorithm, budget=budget,
+                        max_expansions=max_expansions, time_limit=time_limit, record=record,
+                        **options)
+
+
+_BOUND: Any = None
+
+
+def _bound_planner() -> Any:
+    """:func:`navlab.planners.bound._bound`, imported on first use (it imports this module)."""
+    global _BOUND
+    if _BOUND is None:
+        from navlab.planners.bound import _bound
+
+        _BOUND = _bound
+    return _BOUND
+
+
+def plan_unbound(
+    grid: GridMap,
+    start: Sequence[int],
+    goal: Sequence[int],
+    algorithm: str = "astar",
+    *,
+    budget: Budget | None = None,
+    max_expansions: int | None = None,
+    time_limit: float | None = None,
+    record: bool = False,
+    **options: Any,
+) -> PlanResult:
+    """:func:`plan` through the planner's own function, every time (no bound planner).
+
+    What :func:`plan` does with a budget or ``record``, and the reference that the
+    compiled one-query and batch entries are tested against.
     """
     if budget is None and (max_expansions is not None or time_limit is not None):
         budget = Budget(max_expansions=max_expansions, time_limit=time_limit)

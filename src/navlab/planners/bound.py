@@ -617,21 +617,31 @@ def plan_many(grid: GridMap, starts: ArrayLike, goals: ArrayLike, algorithm: str
                                                     workers=workers)
 
 
-def _bound(grid: GridMap, algorithm: str, options: dict[str, Any]) -> Planner:
+#: At most this many planners (one per algorithm and options) are kept per map.
+PLANNERS_PER_MAP = 64
+
+
+def _bound(grid: GridMap, algorithm: str, options: dict[str, Any], *,
+           cached_only: bool = False) -> Any:
     """The map's :class:`Planner` for ``algorithm`` and ``options``, kept with the map.
 
     The map is immutable, so a planner bound to it stays valid; its options are keyed
-    by value and type (``1``, ``1.0`` and ``True`` hash alike). Unhashable options
-    get a new planner each call.
+    by value and type (``1``, ``1.0`` and ``True`` hash alike). Unhashable options, a
+    grid that is not a :class:`GridMap`, and a map that already keeps
+    ``PLANNERS_PER_MAP`` planners get a new planner each call (``None`` with
+    ``cached_only``: :func:`navlab.plan` then runs the planner's own function).
     """
     if not isinstance(grid, GridMap):
-        return Planner(grid, algorithm, **options)
+        return None if cached_only else Planner(grid, algorithm, **options)
+    cache = grid._cache
     try:
         key: Any = ("planner", algorithm,
                     frozenset((k, type(v), v) for k, v in options.items()))
-        p = grid._cache.get(key)
+        p = cache.get(key)
     except TypeError:
-        return Planner(grid, algorithm, **options)
+        return None if cached_only else Planner(grid, algorithm, **options)
     if p is None:
-        p = grid._cache[key] = Planner(grid, algorithm, **options)
+        if sum(1 for k in cache if type(k) is tuple and k[0] == "planner") >= PLANNERS_PER_MAP:
+            return None if cached_only else Planner(grid, algorithm, **options)
+        p = cache[key] = Planner(grid, algorithm, **options)
     return p

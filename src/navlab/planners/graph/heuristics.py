@@ -66,7 +66,7 @@ def heuristic_code(name: str) -> int:
     """The kernel code of a heuristic name; :class:`InvalidOption` for unknown names."""
     try:
         return HEURISTICS[name]
-    except KeyError:
+    except (KeyError, TypeError):  # TypeError: not even hashable (a list, say)
         raise InvalidOption(
             f"unknown heuristic {name!r}; choose one of auto, {', '.join(HEURISTICS)}"
         ) from None
