@@ -781,18 +781,15 @@ def jps_cells(parent, goal, wp, diag, cells, at, write):  # pragma: no cover - c
                 cells[n, 0] = c - 1
                 cells[n, 1] = r - 1
                 n += 1
-            if adr > adc:
-                for _ in range(ns):
-                    r += sr
-                    cells[n, 0] = c - 1
-                    cells[n, 1] = r - 1
-                    n += 1
-            else:
-                for _ in range(ns):
-                    c += sc
-                    cells[n, 0] = c - 1
-                    cells[n, 1] = r - 1
-                    n += 1
+            # the straight run: along the rows or the columns, whichever is longer
+            tr = sr if adr > adc else 0
+            tc = 0 if adr > adc else sc
+            for _ in range(ns):
+                r += tr
+                c += tc
+                cells[n, 0] = c - 1
+                cells[n, 1] = r - 1
+                n += 1
         else:
             n += nd + ns
         diagonal += nd
