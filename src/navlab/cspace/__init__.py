@@ -20,7 +20,6 @@ from navlab.cspace.costmap import (
     FREE_SPACE,
     INSCRIBED_INFLATED_OBSTACLE,
     LETHAL_OBSTACLE,
-    costmap_2d,
 )
 from navlab.cspace.inflate import inflate
 from navlab.cspace.objectives import (
@@ -31,7 +30,7 @@ from navlab.cspace.objectives import (
     plan_in_space,
     plan_robot,
 )
-from navlab.cspace.space import CSpace
+from navlab.cspace.space import CSpace, costmap_2d
 from navlab.cspace.validity import ValidityChecker
 
 __all__ = [

@@ -29,7 +29,6 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
-from navlab.core.grid import GridMap
 
 __all__ = [
     "DEFAULT_COST_SCALING_FACTOR",
@@ -40,7 +39,6 @@ __all__ = [
     "MAX_NON_OBSTACLE",
     "check_cost_parameters",
     "check_radius",
-    "costmap_2d",
     "default_inflation_radius",
     "normalised_safety_cost",
     "ros_cost",
@@ -173,39 +171,3 @@ def ros_cost(
     c = np.floor(MAX_NON_OBSTACLE * s).astype(np.uint8)
     c = np.where(d <= inscribed_radius + tol, INSCRIBED_INFLATED_OBSTACLE, c)
     return np.where(d <= tol, LETHAL_OBSTACLE, c).astype(np.uint8)
-
-
-def costmap_2d(
-    grid: GridMap,
-    inscribed_radius: float,
-    *,
-    inflation_radius: float | None = None,
-    cost_scaling_factor: float = DEFAULT_COST_SCALING_FACTOR,
-    edge_is_wall: bool = False,
-) -> NDArray[np.uint8]:
-    """The ROS ``costmap_2d`` inflation layer of a map, as an ``[row, col]`` uint8 array.
-
-    Parameters
-    ----------
-    grid : GridMap
-        A map with a resolution.
-    inscribed_radius : float
-        Robot radius, metres.
-    inflation_radius : float, optional
-        Metres; default 0.55 (ROS), or twice the inscribed radius if that is larger.
-    cost_scaling_factor : float, default 10
-        Decay rate, 1/m.
-    edge_is_wall : bool, default False
-        Whether the map edge counts as an obstacle.
-
-    Examples
-    --------
-    >>> g = GridMap.from_occupancy([[0, 0, 0, 0, 1]], resolution=0.1)
-    >>> costmap_2d(g, 0.1, inflation_radius=0.3).tolist()
-    [[0, 56, 152, 253, 254]]
-    """
-    from navlab.cspace.space import CSpace
-
-    return CSpace(grid, inscribed_radius, edge_is_wall=edge_is_wall).costmap_2d(
-        inflation_radius=inflation_radius, cost_scaling_factor=cost_scaling_factor
-    )

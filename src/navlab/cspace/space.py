@@ -33,7 +33,7 @@ from navlab.cspace.costmap import (
 )
 from navlab.geometry.collision import first_collision
 
-__all__ = ["CSpace"]
+__all__ = ["CSpace", "costmap_2d"]
 
 _TOL = 1e-9
 
@@ -220,3 +220,37 @@ class CSpace:
         base = np.ones(self.grid.shape) if self.grid.cost is None else self.grid.cost
         cost = np.where(self.inflated.occupancy, np.inf, base + w * s)
         return self.inflated.replace(cost=cost)
+
+
+def costmap_2d(
+    grid: GridMap,
+    inscribed_radius: float,
+    *,
+    inflation_radius: float | None = None,
+    cost_scaling_factor: float = DEFAULT_COST_SCALING_FACTOR,
+    edge_is_wall: bool = False,
+) -> NDArray[np.uint8]:
+    """The ROS ``costmap_2d`` inflation layer of a map, as an ``[row, col]`` uint8 array.
+
+    Parameters
+    ----------
+    grid : GridMap
+        A map with a resolution.
+    inscribed_radius : float
+        Robot radius, metres.
+    inflation_radius : float, optional
+        Metres; default 0.55 (ROS), or twice the inscribed radius if that is larger.
+    cost_scaling_factor : float, default 10
+        Decay rate, 1/m.
+    edge_is_wall : bool, default False
+        Whether the map edge counts as an obstacle.
+
+    Examples
+    --------
+    >>> g = GridMap.from_occupancy([[0, 0, 0, 0, 1]], resolution=0.1)
+    >>> costmap_2d(g, 0.1, inflation_radius=0.3).tolist()
+    [[0, 56, 152, 253, 254]]
+    """
+    return CSpace(grid, inscribed_radius, edge_is_wall=edge_is_wall).costmap_2d(
+        inflation_radius=inflation_radius, cost_scaling_factor=cost_scaling_factor
+    )

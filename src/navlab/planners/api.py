@@ -9,81 +9,12 @@ from typing import Any
 from navlab.core.budget import Budget
 from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
-from navlab.core.problem import SQRT2, MoveModel, Problem
+from navlab.core.problem import Problem
 from navlab.core.result import PlanResult
 from navlab.planners import registry
+from navlab.planners.options import MOVE_OPTIONS, planner_options, split_options
 
 __all__ = ["MOVE_OPTIONS", "compare", "plan", "plan_unbound", "planner_options"]
-
-MOVE_OPTIONS = ("connectivity", "diagonal_cost", "corner_cutting")
-
-
-_OPTIONS_CACHE: dict[int, frozenset[str]] = {}
-_DEFAULT_MOVES = MoveModel()
-
-
-def planner_options() -> set[str]:
-    """Every option name that some registered planner takes."""
-    specs = list(registry.specs())
-    known = _OPTIONS_CACHE.get(len(specs))
-    if known is None:  # computed once per set of registered planners
-        _OPTIONS_CACHE.clear()
-        known = _OPTIONS_CACHE[len(specs)] = frozenset(
-            name for spec in specs for name in spec.options)
-    return set(known)
-
-
-_SPLIT_CACHE: dict[Any, tuple[registry.PlannerSpec, MoveModel, dict[str, Any],
-                              tuple[str, ...]]] = {}
-
-
-def _split_options(
-    algorithm: str, options: dict[str, Any], *, strict: bool
-) -> tuple[registry.PlannerSpec, MoveModel, dict[str, Any], tuple[str, ...]]:
-    spec = registry.get(algorithm)
-    if not options:  # the common call: default moves, the planner's own defaults
-        return spec, _DEFAULT_MOVES, {}, ()
-    # repeated queries repeat their options: parse each set once (when hashable)
-    try:
-        # the value's type is part of the key: 1, 1.0 and True hash alike, but only
-        # some of them are valid values
-        key: Any = (algorithm, strict,
-                    frozenset((k, type(v), v) for k, v in options.items()))
-        hit = _SPLIT_CACHE.get(key)
-    except TypeError:
-        key, hit = None, None
-    if hit is not None and hit[0] is spec:
-        return hit[0], hit[1], dict(hit[2]), hit[3]
-    out = _split_uncached(spec, algorithm, options, strict=strict)
-    if key is not None:
-        if len(_SPLIT_CACHE) > 512:
-            _SPLIT_CACHE.clear()
-        _SPLIT_CACHE[key] = (out[0], out[1], dict(out[2]), out[3])
-    return out
-
-
-def _split_uncached(
-    spec: registry.PlannerSpec, algorithm: str, options: dict[str, Any], *, strict: bool
-) -> tuple[registry.PlannerSpec, MoveModel, dict[str, Any], tuple[str, ...]]:
-    moves = MoveModel(
-        connectivity=options.pop("connectivity", 8),
-        diagonal_cost=options.pop("diagonal_cost", SQRT2),
-        corner_cutting=options.pop("corner_cutting", False),
-    )
-    known = planner_options()
-    unknown = sorted(set(options) - known)
-    if unknown:
-        raise InvalidOption(
-            f"unknown option(s) {', '.join(unknown)}; planners take "
-            f"{', '.join(sorted(known | set(MOVE_OPTIONS)))}"
-        )
-    taken = {k: v for k, v in options.items() if k in spec.options}
-    ignored = sorted(k for k in options if k not in spec.options)
-    notes: tuple[str, ...] = ()
-    if ignored and strict:
-        notes = (f"{algorithm} takes no {', '.join(ignored)} (ignored)",)
-    return spec, moves, taken, notes
-
 
 def plan(
     grid: GridMap,
@@ -198,7 +129,7 @@ def plan_unbound(
         budget = Budget(max_expansions=max_expansions, time_limit=time_limit)
     elif max_expansions is not None or time_limit is not None:
         raise InvalidOption("give either budget or max_expansions/time_limit, not both")
-    spec, moves, taken, notes = _split_options(algorithm, dict(options), strict=True)
+    spec, moves, taken, notes = split_options(algorithm, dict(options), strict=True)
     problem = Problem(grid, start, goal, moves)  # type: ignore[arg-type]
     why = spec.requires(problem)
     if why is not None:
@@ -240,7 +171,7 @@ def compare(
         raise InvalidOption("no algorithms to compare")
     results = []
     for name in names:
-        spec, moves, taken, _ = _split_options(name, dict(options), strict=False)
+        spec, moves, taken, _ = split_options(name, dict(options), strict=False)
         problem = Problem(grid, start, goal, moves)  # type: ignore[arg-type]
         if not explicit and not spec.supports(problem):
             continue

@@ -36,9 +36,9 @@ from navlab.core.grid import GridMap
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult, PlanStatus
 from navlab.planners import registry
-from navlab.planners.api import _split_options
 from navlab.planners.graph import _batch
 from navlab.planners.graph.space import Workspace
+from navlab.planners.options import split_options
 
 _new = object.__new__
 _setattr = object.__setattr__
@@ -343,7 +343,7 @@ class Planner:
         self.grid = grid
         self.algorithm = algorithm
         self.options = dict(options)
-        self.spec, self.moves, self._taken, self._notes = _split_options(
+        self.spec, self.moves, self._taken, self._notes = split_options(
             algorithm, dict(options), strict=True)
         self._engine: _Engine | None = None
         self._checked = False  # spec.requires (map and moves only) checked once

@@ -44,7 +44,7 @@ from navlab.core.errors import InvalidOption
 from navlab.local.base import Controller, Observation, PathCursor
 from navlab.sim.knowledge import KnownMap
 from navlab.sim.robot import Command, State, apply_limits, integrate, motion
-from navlab.sim.scenario import Scenario
+from navlab.sim.scenario import REPLANNERS, Scenario
 from navlab.sim.sensor import Scan
 from navlab.sim.world import World
 
@@ -53,11 +53,8 @@ __all__ = ["REASONS", "REPLANNERS", "GlobalPlanner", "Navigation", "PlanRecord",
 
 #: Why a run stopped.
 REASONS = ("goal reached", "collision", "time limit", "no path", "stuck", "goal unreachable")
-#: How the navigator re-plans. ``scratch``: the scenario's planner from scratch on the
-#: changed map; ``dstar-lite`` / ``lpastar``: one incremental re-planner
-#: (:mod:`navlab.planners.incremental`) kept for the run, told which cells of the
-#: C-space changed and where the robot is, and asked again.
-REPLANNERS = ("scratch", "dstar-lite", "lpastar")
+# REPLANNERS (how the navigator re-plans) is defined with the scenario's fields in
+# navlab.sim.scenario, which validates the ``planner.replanner`` field.
 
 _NO_PATH_PATIENCE = 2.0   # seconds without any path before the run gives up
 _NO_PATH_RETRY = 0.5      # seconds between attempts while there is none

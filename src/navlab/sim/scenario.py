@@ -87,6 +87,7 @@ from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MODES, MovingDisc, Shape, World, rasterize
 
 __all__ = [
+    "REPLANNERS",
     "PlannerConfig",
     "Scenario",
     "SimConfig",
@@ -95,6 +96,12 @@ __all__ = [
     "load_scenario",
     "parse_scenario",
 ]
+
+#: How the navigator re-plans. ``scratch``: the scenario's planner from scratch on the
+#: changed map; ``dstar-lite`` / ``lpastar``: one incremental re-planner
+#: (:mod:`navlab.planners.incremental`) kept for the run, told which cells of the
+#: C-space changed and where the robot is, and asked again.
+REPLANNERS = ("scratch", "dstar-lite", "lpastar")
 
 _TOP = ("name", "description", "map", "world", "robot", "start", "heading_deg", "goal",
         "goal_tolerance", "sensor", "planner", "controller", "sim")
@@ -167,8 +174,6 @@ class Scenario:
         if planner is not None:
             s = replace(s, planner=replace(s.planner, name=None if planner == "none" else planner))
         if replanner is not None:
-            from navlab.sim.navigator import REPLANNERS
-
             if replanner not in REPLANNERS:
                 raise InvalidOption(f"--replanner must be one of {', '.join(REPLANNERS)}, "
                                     f"got {replanner!r}")
@@ -502,8 +507,6 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
         raise doc.error("planner.objective",
                         f"must be shortest, balanced or safest, got {objective!r}")
     replanner = pd.get("replanner", "scratch")
-    from navlab.sim.navigator import REPLANNERS
-
     if replanner not in REPLANNERS:
         raise doc.error("planner.replanner",
                         f"must be one of {', '.join(REPLANNERS)}, got {replanner!r}")
