@@ -41,11 +41,11 @@ import math
 from typing import Any, NamedTuple
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
+from navlab.core.jit import njit
 
 __all__ = [
     "EPS",

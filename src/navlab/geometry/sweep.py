@@ -31,10 +31,10 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
 from navlab.core.errors import InvalidOption
+from navlab.core.jit import njit
 from navlab.geometry.raycast import as_blocked
 
 __all__ = [

@@ -5,8 +5,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from numba import njit
-
+from navlab.core.jit import njit
 from navlab.geometry.sweep import _first_contact
 
 _C: dict[str, Any] = {"cache": True, "nogil": True}

@@ -24,8 +24,8 @@ the update is ``c_k + V(s_k)`` to the bit, as in Dijkstra.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from navlab.core.jit import njit
 from navlab.planners.graph._core import DC, DR
 
 _C = {"cache": True, "nogil": True, "boundscheck": False}

@@ -17,10 +17,10 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from navlab.core.grid import GridMap
+from navlab.core.jit import njit
 from navlab.geometry.raycast import EPS, _walk
 from navlab.sim.sensor import Scan
 from navlab.sim.world import Frame

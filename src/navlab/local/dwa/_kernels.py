@@ -19,8 +19,8 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 
+from navlab.core.jit import njit
 from navlab.local.dwa import critics
 
 _TWO_PI = 2.0 * math.pi

@@ -28,8 +28,7 @@ from __future__ import annotations
 import math
 from typing import Any
 
-from numba import njit
-
+from navlab.core.jit import njit
 from navlab.sim.robot import wrap_angle
 
 __all__ = [

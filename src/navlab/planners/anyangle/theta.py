@@ -37,9 +37,9 @@ import time
 from typing import Any
 
 import numpy as np
-from numba import njit
 
 from navlab.core.budget import Budget
+from navlab.core.jit import njit
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult, PlanStatus
 from navlab.geometry.raycast import segment_cost_nb, segment_hit_nb

@@ -34,11 +34,12 @@ from typing import Any
 
 import numpy as np
 from llvmlite import ir
-from numba import njit, types
+from numba import types
 from numba.core import cgutils
 from numba.core.imputils import impl_ret_borrowed
 from numba.extending import intrinsic
 
+from navlab.core.jit import njit
 from navlab.planners.graph import _core
 from navlab.planners.graph import _jps as _jps_kernels
 from navlab.planners.graph._core import _C, EXHAUSTED, FOUND, GROW

@@ -37,7 +37,8 @@ index   meaning
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
+
+from navlab.core.jit import njit
 
 # Directions: E, W, S, N, then SE, SW, NE, NW. Straight moves are bits 0-3.
 DR = np.array([0, 0, 1, -1, 1, 1, -1, -1], dtype=np.int64)

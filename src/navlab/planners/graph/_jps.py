@@ -50,8 +50,8 @@ the counters are those of :mod:`navlab.planners.graph._core`.
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from navlab.core.jit import njit
 from navlab.planners.graph._core import (
     _C,
     _I,

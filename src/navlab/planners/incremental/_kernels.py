@@ -49,8 +49,8 @@ index  meaning
 from __future__ import annotations
 
 import numpy as np
-from numba import njit
 
+from navlab.core.jit import njit
 from navlab.planners.graph._core import DC, DR, heuristic
 
 DONE = 0  # ComputeShortestPath returned (the caller reads rhs(focus) to say found or not)

@@ -16,9 +16,9 @@ import math
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
 
+from navlab.core.jit import njit
 from navlab.core.result import Roadmap
 from navlab.planners.graph._core import heap_pop, heap_push
 

@@ -19,8 +19,9 @@ from __future__ import annotations
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import ArrayLike, NDArray
+
+from navlab.core.jit import njit
 
 __all__ = ["GrowingNeighbors"]
 

@@ -35,10 +35,10 @@ import time
 from typing import Any
 
 import numpy as np
-from numba import njit
 from numpy.typing import NDArray
 
 from navlab.core.budget import Budget
+from navlab.core.jit import njit
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult, PlanStatus, Roadmap
 from navlab.geometry.raycast import segment_hit_nb
