@@ -194,7 +194,7 @@ def fmt(v, d=2):
 
 
 def table(head, rows):
-    from navlab.report import format_table
+    from navlab.bench.tables import format_table
 
     print(format_table(head, [[fmt(c) for c in r] for r in rows]))
 

@@ -40,7 +40,7 @@ DEFAULT_SCEN = HERE.parent.parent / "shared" / "data" / "movingai" / "Berlin_0_2
 def default_scen() -> Path:
     if DEFAULT_SCEN.is_file():
         return DEFAULT_SCEN
-    from navlab.builtin import data_path
+    from navlab.io.builtin import data_path
 
     return Path(data_path("arena.map.scen"))
 

@@ -15,7 +15,7 @@ obstacles); the heuristic is then Chebyshev, ``max(|dx|, |dy|)``.
 """
 
 # %%
-from navlab.builtin import STUDY_MODEL, study_scenarios
+from navlab.io.builtin import STUDY_MODEL, study_scenarios
 from navlab.explain import explain, format_trace
 from navlab.viz.explain import step_figure
 

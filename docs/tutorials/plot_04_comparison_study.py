@@ -6,7 +6,7 @@ A published B.Sc. thesis (*A comparative study and evaluation of path planning
 algorithms in 2D environment*, Daffodil International University) compares Dijkstra,
 greedy best-first and A* on two 10x10 maps and reports, for each, the "nodes
 travelled" (moves) and the path. navlab ships both scenarios
-(:func:`navlab.builtin.study_scenarios`) and reruns them under the study's own cost
+(:func:`navlab.io.builtin.study_scenarios`) and reruns them under the study's own cost
 model (every move costs 1, diagonals may squeeze between obstacles) and under
 MovingAI's (octile costs, no corner cutting), checking each reported figure against
 the map.
@@ -14,8 +14,8 @@ the map.
 
 # %%
 import navlab
-from navlab.builtin import MOVINGAI_MODEL, STUDY_MODEL, study_scenarios
-from navlab.demo import explain_study
+from navlab.io.builtin import MOVINGAI_MODEL, STUDY_MODEL, study_scenarios
+from navlab.bench.demo import explain_study
 from navlab.viz import plot_comparison
 
 ALGS = ["dijkstra", "greedy", "astar"]

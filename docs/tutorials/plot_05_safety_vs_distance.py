@@ -3,7 +3,7 @@ Maximum safety vs minimum distance
 ==================================
 
 A round robot (radius 0.15 m) crosses a 3 m room with a 0.5 m box at its centre
-(:func:`navlab.builtin.arena_room`). The *shortest* path hugs the box at exactly the
+(:func:`navlab.io.builtin.arena_room`). The *shortest* path hugs the box at exactly the
 robot's radius; the *safest* path first finds the widest clearance any path can keep
 (its bottleneck), then the shortest path that keeps it. A real robot then wants fewer,
 evenly spaced waypoints: the path is simplified (the fewest waypoints with line of
@@ -12,8 +12,9 @@ inflated map.
 """
 
 # %%
-from navlab.builtin import arena_room
-from navlab.cspace import CSpace, plan_in_space
+from navlab.io.builtin import arena_room
+from navlab.cspace import CSpace
+from navlab.planners.objectives import plan_in_space
 from navlab.path import postprocess
 from navlab.viz import plot_robot_plans
 

@@ -34,7 +34,7 @@ from navlab.bench.report import plot_against_length, write_report
 from navlab.bench.runner import DaskExecutor, run_bench
 from navlab.bench.store import ResultStore
 from navlab.bench.suites import load_suite
-from navlab.builtin import data_path
+from navlab.io.builtin import data_path
 
 tmp = Path(tempfile.mkdtemp())
 db = tmp / "results.sqlite"

@@ -15,7 +15,7 @@ step with A* from scratch too.
 import matplotlib.pyplot as plt
 import numpy as np
 
-from navlab.builtin import movingai_arena
+from navlab.io.builtin import movingai_arena
 from navlab.io.changes import ChangeStep
 from navlab.planners.incremental.replay import replay
 from navlab.viz.replan import replay_frames

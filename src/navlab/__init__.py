@@ -24,14 +24,14 @@ from navlab.core import (
     StartInvalid,
     UnknownAlgorithm,
 )
+from navlab.core.version import __version__
 from navlab.io import load_map, read_scenarios, save_map
 from navlab.planners import BatchResult, Planner, compare, plan, plan_many, registry
 from navlab.planners.graph.best_first import distance_field
 
-__version__ = "0.1.0"
-
 # Robot planning pulls in scipy.ndimage: loaded on first use, not with ``import navlab``.
-_LAZY = {"CSpace": "navlab.cspace", "inflate": "navlab.cspace", "plan_robot": "navlab.cspace"}
+_LAZY = {"CSpace": "navlab.cspace", "inflate": "navlab.cspace",
+         "plan_robot": "navlab.planners.objectives"}
 
 
 def __getattr__(name: str) -> object:

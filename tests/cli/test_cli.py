@@ -9,9 +9,9 @@ import sys
 
 import pytest
 
-from navlab.builtin import data_path
 from navlab.cli.app import main
 from navlab.io import read_scenarios
+from navlab.io.builtin import data_path
 from navlab.planners import registry
 
 ARENA = data_path("arena.map")

@@ -7,10 +7,10 @@ import json
 import numpy as np
 import pytest
 
-from navlab.builtin import data_path
 from navlab.cli.app import main
 from navlab.core.grid import GridMap
 from navlab.io import read_scenarios, save_map
+from navlab.io.builtin import data_path
 
 ARENA = data_path("arena.map")
 SCEN = read_scenarios(data_path("arena.map.scen"))

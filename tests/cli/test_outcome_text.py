@@ -67,7 +67,7 @@ def test_no_path_is_a_proof(capsys, walled):
 
 
 def test_compare_optimal_column_is_about_the_path(capsys):
-    from navlab.report import comparison_table
+    from navlab.bench.tables import comparison_table
 
     _, out, _ = run(capsys, "compare", ARENA, "-s", "2,6", "-g", "36,40", "--algorithms",
                     "astar,dijkstra,greedy", "--max-expansions", "0")

@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 import yaml
 
-from navlab.builtin import arena_room, data_path
 from navlab.cli.app import main
 from navlab.core.grid import GridMap
 from navlab.io import save_map
+from navlab.io.builtin import arena_room, data_path
 from tests.reference import point_clearance, sample
 
 ARENA_ROOM = "builtin:arena"
@@ -175,6 +175,6 @@ def test_plain_plan_is_unchanged_without_robot_options(capsys):
 
 def test_cli_objective_names_are_the_cspace_objectives():
     from navlab.cli.robot import OBJECTIVE_NAMES
-    from navlab.cspace import OBJECTIVES
+    from navlab.planners.objectives import OBJECTIVES
 
     assert OBJECTIVE_NAMES == OBJECTIVES

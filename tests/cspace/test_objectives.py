@@ -10,14 +10,15 @@ import scipy.sparse.csgraph
 from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
-from navlab.builtin import arena_room
 from navlab.core.errors import GoalInvalid, InvalidOption, StartInvalid, UnknownAlgorithm
 from navlab.core.grid import GridMap
 from navlab.core.problem import MoveModel
 from navlab.core.result import PlanStatus
-from navlab.cspace import CSpace, bottleneck_clearance, plan_in_space, plan_robot
+from navlab.cspace import CSpace
 from navlab.geometry import polyline_box_distance
+from navlab.io.builtin import arena_room
 from navlab.path import postprocess
+from navlab.planners.objectives import bottleneck_clearance, plan_in_space, plan_robot
 from tests.reference import (
     csgraph,
     disc_inflate,

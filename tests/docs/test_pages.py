@@ -15,8 +15,8 @@ from pathlib import Path
 
 import pytest
 
-from navlab.builtin import data_path
 from navlab.cli.app import app
+from navlab.io.builtin import data_path
 from tests.cli.test_cli import ARENA, run
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"

@@ -8,9 +8,9 @@ import numpy as np
 
 from navlab.core.grid import GridMap
 from navlab.local.base import Observation
-from navlab.sim.knowledge import KnownMap
-from navlab.sim.robot import State
-from navlab.sim.sensor import Scan
+from navlab.perception.known_map import KnownMap
+from navlab.robot.model import State
+from navlab.robot.scan import Scan
 
 
 def observation(points, state: State, goal=(9.0, 5.0), max_range: float = 4.0,

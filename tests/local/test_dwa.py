@@ -16,8 +16,8 @@ from navlab.local.base import Observation, PathCursor, check_params
 from navlab.local.dwa import critics
 from navlab.local.dwa._kernels import evaluate
 from navlab.local.dwa.window import candidates, dynamic_window
-from navlab.sim.knowledge import KnownMap
-from navlab.sim.robot import RobotSpec, State
+from navlab.perception.known_map import KnownMap
+from navlab.robot.model import RobotSpec, State
 from navlab.sim.sensor import RangeScanner
 from navlab.sim.world import Shape, World
 
@@ -227,7 +227,7 @@ def test_score_window_matches_the_critics_one_by_one():
         # the heading is judged at the stopping point on the curve
         s = min(abs(v) * 0.1 + stop, dist)
         tau = s / abs(v) if v else 0.1
-        from navlab.sim.robot import Command, integrate
+        from navlab.robot.model import Command, integrate
 
         end = integrate(robot, st_, Command(v=v, omega=om), tau)
         assert sc[i, 1] == pytest.approx(critics.heading(end.x, end.y, end.theta, 2.5, 2.0),

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 
 from navlab.local.nd import NearnessDiagram, nearness, regions, situation
-from navlab.sim.robot import RobotSpec, State
+from navlab.robot.model import RobotSpec, State
 
 from ._scans import arc, observation, segment
 

@@ -1,4 +1,4 @@
-"""The potential-field controller: it stands on navlab.fields.potential, repels on the
+"""The potential-field controller: it stands on navlab.cspace.potential, repels on the
 robot's clearance, and stops and reports the local minimum of the U."""
 
 from __future__ import annotations
@@ -9,10 +9,10 @@ import numpy as np
 import pytest
 
 from navlab.core.errors import InvalidOption
-from navlab.fields.potential import PointObstacles, PotentialField
+from navlab.cspace.potential import PointObstacles, PotentialField
 from navlab.local.potential import PotentialController, RimClearance
+from navlab.robot.model import RobotSpec, State
 from navlab.sim import load_scenario, simulate
-from navlab.sim.robot import RobotSpec, State
 
 from ._scans import arc, observation
 

@@ -11,7 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from navlab.local.vfh import VFHPlus, angular_distance, valleys
-from navlab.sim.robot import RobotSpec, State
+from navlab.robot.model import RobotSpec, State
 
 from ._scans import arc, observation, segment
 

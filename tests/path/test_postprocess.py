@@ -12,7 +12,7 @@ from hypothesis import strategies as st
 
 from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
-from navlab.cspace import CSpace, plan_in_space
+from navlab.cspace import CSpace
 from navlab.geometry import segments_free
 from navlab.geometry.raycast import segment_integrals
 from navlab.path import (
@@ -26,6 +26,7 @@ from navlab.path import (
     thin,
     turning_angles,
 )
+from navlab.planners.objectives import plan_in_space
 from tests.reference import disc_inflate, free_cells, sample, sampled_collision
 
 RES = 0.1

@@ -18,9 +18,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from navlab import GridMap, MoveModel, plan
-from navlab.builtin import STUDY_MODEL, study_scenarios
 from navlab.core.errors import InvalidOption
 from navlab.explain import MAX_TRACE_CELLS, explain, format_trace
+from navlab.io.builtin import STUDY_MODEL, study_scenarios
 from tests.reference import csgraph
 
 # ----------------------------------------------------------------------------------

@@ -7,9 +7,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from navlab import load_map, plan, read_scenarios, registry
-from navlab.builtin import data_path
+from navlab import GridMap, MoveModel, Problem, load_map, plan, read_scenarios, registry
 from navlab.io import scenario_map_path
+from navlab.io.builtin import data_path
 
 SCEN_FILES = [
     "arena.map.scen", "brc000d.map.scen", "den312d.map.scen", "den312d-random-1.scen",
@@ -74,19 +74,27 @@ def test_both_jps_rules_on_a_sample(movingai_dir, name):
         assert expanded[True] < expanded[False], expanded
 
 
-@pytest.mark.parametrize("algorithm", [s.name for s in registry.specs()])
+def _optimal_under_movingai() -> list[str]:
+    """The planners that claim optimality under MovingAI's model (8-connected, sqrt 2)."""
+    probe = Problem(GridMap.from_occupancy(np.zeros((2, 2), bool)), (0, 0), (1, 1), MoveModel())
+    return [s.name for s in registry.specs() if s.is_optimal(probe, s.options)]
+
+
+def test_the_optimal_planners_are_the_expected_ones():
+    """The parametrization below is not empty, and holds the searches that promise optima."""
+    assert {"dijkstra", "astar", "jps", "bidirectional"} <= set(_optimal_under_movingai())
+    assert not {"bfs", "dfs", "greedy", "rrt"} & set(_optimal_under_movingai())
+
+
+@pytest.mark.parametrize("algorithm", _optimal_under_movingai())
 @pytest.mark.parametrize("name", ["den312d.map.scen", "Berlin_0_256.map.scen",
                                   "random512-40-5.map.scen", "maze512-1-9.map.scen"])
 def test_every_optimal_planner_on_a_sample(movingai_dir, name, algorithm):
     """Each planner that claims optimality under MovingAI's model, on 40 seeded lines."""
-    from navlab import MoveModel, Problem
-
-    spec = registry.get(algorithm)
     scen = read_scenarios(movingai_dir / name)
     grid = load_map(scenario_map_path(movingai_dir / name, scen[0]))
     probe = Problem(grid, scen[0].start, scen[0].goal, MoveModel())
-    if not spec.is_optimal(probe, spec.options):
-        pytest.skip(f"{algorithm} does not claim optimality under MovingAI's model")
+    assert registry.get(algorithm).is_optimal(probe, registry.get(algorithm).options)
     lines = np.random.default_rng(2026).choice(len(scen), size=min(40, len(scen)), replace=False)
     n, bad = _mismatches(movingai_dir / name, algorithm, sorted(lines.tolist()))
     assert not bad, f"{len(bad)} of {n} lines differ, first: {bad[:5]}"

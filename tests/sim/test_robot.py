@@ -9,7 +9,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 from scipy.integrate import solve_ivp
 
-from navlab.sim.robot import Command, RobotSpec, State, apply_limits, integrate, wrap_angle
+from navlab.robot.model import Command, RobotSpec, State, apply_limits, integrate, wrap_angle
 
 finite = st.floats(-3, 3, allow_nan=False)
 

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 
 from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
-from navlab.sim.knowledge import KnownMap
+from navlab.perception.known_map import KnownMap
 from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MovingDisc, World
 

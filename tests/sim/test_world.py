@@ -9,8 +9,9 @@ import pytest
 
 from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
+from navlab.geometry.frame import Frame
 from navlab.geometry.sweep import arc_point
-from navlab.sim.world import Frame, MovingDisc, Shape, World, rasterize
+from navlab.sim.world import MovingDisc, Shape, World, rasterize
 
 
 def grid(h=20, w=30, res=0.1):

@@ -104,8 +104,9 @@ def test_comparison_fits(case) -> None:
 
 # ------------------------------------------------------------------ robot pictures
 def test_robot_pictures_fit(case) -> None:
-    from navlab.cspace import CSpace, plan_in_space
+    from navlab.cspace import CSpace
     from navlab.path import postprocess
+    from navlab.planners.objectives import plan_in_space
 
     _name, grid, s, g = case
     space = CSpace(grid, 0.11 if grid.width > 100 else 0.04)
@@ -123,7 +124,7 @@ def test_robot_pictures_fit(case) -> None:
 def test_demo_robot_and_uncertainty_pictures_fit(tmp_path: Path, monkeypatch) -> None:
     import navlab.viz.mdp as vmdp
     import navlab.viz.robot as vrobot
-    from navlab.demo import DemoReport, robot_arena_section, uncertainty_section
+    from navlab.bench.demo import DemoReport, robot_arena_section, uncertainty_section
 
     figs: list[Figure] = []
 

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
+from navlab.geometry.frame import Frame
 from navlab.sim.navigator import simulate
-from navlab.sim.world import Frame
 from navlab.web.app import create_app
 from navlab.web.service import Limits
 from navlab.web.sessions import scenario_from_request

@@ -31,10 +31,10 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 
 from navlab.bench.store import ResultStore
+from navlab.bench.tables import format_table
 from navlab.core.errors import InvalidOption, MapFormatError
 from navlab.io._common import PathArg, atomic_write
 from navlab.planners import registry
-from navlab.report import format_table
 
 if TYPE_CHECKING:  # matplotlib is imported when a plot is drawn, not for the tables
     from matplotlib.figure import Figure

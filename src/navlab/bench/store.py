@@ -188,7 +188,7 @@ def git_revision() -> str | None:
 
 
 def _version() -> str:
-    from navlab import __version__
+    from navlab.core.version import __version__
 
     return __version__
 

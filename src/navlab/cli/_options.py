@@ -93,7 +93,7 @@ def load_map_argument(path: Path, unknown: str) -> Any:
     from navlab.io import load_map
 
     if str(path).startswith("builtin:"):  # e.g. builtin:arena, the robot room
-        from navlab.builtin import builtin_map
+        from navlab.io.builtin import builtin_map
 
         return builtin_map(str(path)[len("builtin:"):])
     return load_map(path, unknown=unknown)
@@ -151,7 +151,7 @@ def print_result(r: PlanResult, grid: Any) -> None:
     if st.get("time_to_first_ms") is not None:
         echo(f"  first     {fmt(st['time_to_first_ms'], 3)} ms (time to the first path)")
     echo(f"  time      {fmt(r.time_ms, 3)} ms")
-    from navlab.report import guarantee_text, outcome_text
+    from navlab.bench.tables import guarantee_text, outcome_text
 
     echo(f"  guarantee {guarantee_text(r)}")
     echo(f"  result    {outcome_text(r)}")

@@ -295,7 +295,7 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
             "results": [r.to_dict() for r in results],
         }))
     else:
-        from navlab.report import comparison_table, print_table
+        from navlab.bench.tables import comparison_table, print_table
 
         title = f"{grid.name or map_file.name} {grid.width}x{grid.height}: {s} -> {g}"
         print_table(comparison_table(results), title=title)
@@ -348,7 +348,7 @@ def demo(out: Path) -> int:
     The comparison study's two scenarios under the study's and MovingAI's cost
     models, and MovingAI's arena against its published optima.
     """
-    from navlab.demo import run_demo
+    from navlab.bench.demo import run_demo
 
     run_demo(out, echo=echo)
     return EXIT_OK

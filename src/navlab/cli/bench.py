@@ -149,7 +149,7 @@ def bench(scen_files: tuple[Path, ...], map_dir: Path | None, algorithms: str | 
         rows = [] if json_out else list(store.iter_rows([outcome.run_id]))
     if not json_out:
         from navlab.bench.report import summary_table
-        from navlab.report import format_table
+        from navlab.bench.tables import format_table
 
         _echo(f"run {outcome.run_id}: {_queries(outcome.total)} ({outcome.resumed} already "
               f"stored, {outcome.computed} computed in {outcome.elapsed_s:.2f} s, "

@@ -142,7 +142,7 @@ def _print(d: dict, cmp: object) -> None:
         if d["path"]:
             click.echo("  most likely path " + " ".join(f"{x},{y}" for x, y in d["path"]))
     if cmp is not None:
-        from navlab.report import format_table
+        from navlab.bench.tables import format_table
 
         mc = d["monte_carlo"]
         rows = [[s["name"], f"{s['success_rate']:.3f}",

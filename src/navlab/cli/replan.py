@@ -101,7 +101,7 @@ def _totals(steps: list[Any]) -> dict[str, Any]:
 
 
 def _print_table(out: list[Any], algorithm: str, grid: Any, map_file: Path) -> None:
-    from navlab.report import print_table
+    from navlab.bench.tables import print_table
 
     head = ["step", "robot", "blocked", "freed", "cost", f"{algorithm} expanded",
             "A* expanded", "ms", "A* ms"]

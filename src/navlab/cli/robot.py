@@ -41,7 +41,7 @@ ROBOT_DEFAULTS: dict[str, Any] = {
 }
 
 
-#: the objectives of :data:`navlab.cspace.objectives.OBJECTIVES`, named here so that the
+#: the objectives of :data:`navlab.planners.objectives.OBJECTIVES`, named here so that the
 #: command line does not import scipy.ndimage (via navlab.cspace) before it needs it;
 #: a test checks that the two agree, and plan_robot rejects any other name
 OBJECTIVE_NAMES = ("shortest", "balanced", "safest")
@@ -143,10 +143,10 @@ def run_robot_plan(
     """``navlab plan`` with robot options: plan, post-process, export, print."""
     from navlab.cli import _options as cli
     from navlab.core.problem import MoveModel
-    from navlab.cspace import CSpace, plan_in_space
-    from navlab.cspace.objectives import touches_corners
+    from navlab.cspace import CSpace
     from navlab.path import postprocess, write_waypoints
     from navlab.path.export import FORMATS
+    from navlab.planners.objectives import plan_in_space, touches_corners
 
     world = bool(robot.get("world"))
     if world:
@@ -252,7 +252,7 @@ def _print_robot(plan: Any, processed: Any, waypoints_xy: Any) -> None:
             line += f" (the widest any path keeps: {_m(plan.bottleneck_m)} m)"
         _echo(line)
     if processed is not None:
-        from navlab.report import format_table
+        from navlab.bench.tables import format_table
 
         head = ["step", "waypoints", "length m", "min clear m", "mean clear m",
                 "max turn deg", "max curv 1/m", "min spacing m"]

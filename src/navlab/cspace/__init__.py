@@ -1,4 +1,4 @@
-"""Configuration space of a round robot: inflation, clearance, safety costs, objectives.
+"""Configuration space of a round robot: inflation, clearance, safety costs, potential fields.
 
 * :func:`inflate` blocks every cell within the robot radius of an obstacle (exact
   Euclidean distance transform; ROS ``costmap_2d``'s centre-to-centre rule).
@@ -7,10 +7,14 @@
   ``INSCRIBED_INFLATED_OBSTACLE`` 253, exponential decay to ``inflation_radius``).
 * :class:`CSpace` computes all of these from one distance transform, plus the map the
   planners search for a safety weight.
-* :func:`plan_robot` plans for a round robot in cells or metres under the
-  ``shortest``, ``balanced`` or ``safest`` objective, and measures the path.
+* :mod:`navlab.cspace.potential` is the potential field (Khatib's attractive and
+  repulsive potentials, their gradient, descent and the local-minimum test) that the
+  ``potential-field`` planner and the ``potential`` controller both use.
 * :class:`ValidityChecker` answers "may the robot's centre be here / drive this
   segment?" for every continuous planner (any-angle, sampling, roadmaps).
+
+Planning for a round robot under an objective (``shortest``, ``balanced``,
+``safest``) uses these and the planners: :func:`navlab.planners.objectives.plan_robot`.
 """
 
 from navlab.cspace.clearance import clearance, clearance_cells
@@ -22,33 +26,19 @@ from navlab.cspace.costmap import (
     LETHAL_OBSTACLE,
 )
 from navlab.cspace.inflate import inflate
-from navlab.cspace.objectives import (
-    DEFAULT_SAFETY_WEIGHT,
-    OBJECTIVES,
-    RobotPlan,
-    bottleneck_clearance,
-    plan_in_space,
-    plan_robot,
-)
 from navlab.cspace.space import CSpace, costmap_2d
 from navlab.cspace.validity import ValidityChecker
 
 __all__ = [
     "DEFAULT_COST_SCALING_FACTOR",
     "DEFAULT_INFLATION_RADIUS",
-    "DEFAULT_SAFETY_WEIGHT",
     "FREE_SPACE",
     "INSCRIBED_INFLATED_OBSTACLE",
     "LETHAL_OBSTACLE",
-    "OBJECTIVES",
     "CSpace",
-    "RobotPlan",
     "ValidityChecker",
-    "bottleneck_clearance",
     "clearance",
     "clearance_cells",
     "costmap_2d",
     "inflate",
-    "plan_in_space",
-    "plan_robot",
 ]

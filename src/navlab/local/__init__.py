@@ -2,7 +2,7 @@
 
 Each controller takes an :class:`~navlab.local.base.Observation` (pose, velocity,
 scan, bumper, known map, goal, path) and returns a
-:class:`~navlab.sim.robot.Command`; :mod:`navlab.local.registry` lists them.
+:class:`~navlab.robot.model.Command`; :mod:`navlab.local.registry` lists them.
 """
 
 from navlab.local.base import Controller, Observation, PathCursor

@@ -7,7 +7,7 @@ controller meet only at the path. A controller is a small object:
 * :meth:`Controller.reset` with the goal (and the start state) before a run;
 * :meth:`Controller.step` once per control period with an :class:`Observation` (time,
   state, the scan, the bumper, the robot's known map, the goal, the global path when
-  there is one) and returns a :class:`~navlab.sim.robot.Command`.
+  there is one) and returns a :class:`~navlab.robot.model.Command`.
 
 The navigator owns the loop, the world owns the truth, and neither knows which
 controller it drives. A controller may set ``Command.flag`` to tell the navigator
@@ -30,9 +30,9 @@ from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
 from navlab.local import _path
-from navlab.sim.knowledge import KnownMap
-from navlab.sim.robot import Command, RobotSpec, State
-from navlab.sim.sensor import Scan
+from navlab.perception.known_map import KnownMap
+from navlab.robot.model import Command, RobotSpec, State
+from navlab.robot.scan import Scan
 
 __all__ = ["Controller", "Observation", "PathCursor", "check_params"]
 

@@ -59,7 +59,7 @@ import numpy as np
 from navlab.local.base import Controller, Observation
 from navlab.local.reactive import LocalGoal, free_distance, scan_xy, steer
 from navlab.local.registry import register
-from navlab.sim.robot import Command, State
+from navlab.robot.model import Command, State
 
 __all__ = ["Bug1", "Bug2", "BugBase"]
 

@@ -5,7 +5,7 @@ and Khatib 1999): a wavefront (here Dijkstra with octile moves,
 :func:`navlab.distance_field`) from the goal over the known map with its obstacles
 grown by the robot's radius, in metres. It has no local minima: from every cell that
 can reach the goal, some neighbour is lower. It is rebuilt only when the known map
-changes (its :attr:`~navlab.sim.knowledge.KnownMap.version`).
+changes (its :attr:`~navlab.perception.known_map.KnownMap.version`).
 
 Values between cell centres are bilinear over the finite corners; the descent
 direction is minus the gradient of that interpolant.
@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from navlab.core.grid import GridMap
-from navlab.sim.knowledge import KnownMap
+from navlab.perception.known_map import KnownMap
 
 __all__ = ["NavigationFunction"]
 
@@ -34,7 +34,7 @@ class NavigationFunction:
 
     Examples
     --------
-    >>> from navlab.sim.knowledge import KnownMap
+    >>> from navlab.perception.known_map import KnownMap
     >>> g = GridMap.from_occupancy(np.zeros((5, 10), bool), resolution=0.1)
     >>> nf = NavigationFunction((0.95, 0.25), radius=0.0)
     >>> nf.values(KnownMap(g), [(0.05, 0.25), (0.95, 0.25)]).round(6).tolist()

@@ -69,7 +69,7 @@ from numpy.typing import NDArray
 from navlab.local.base import Controller, Observation
 from navlab.local.reactive import LocalGoal, free_distance, scan_xy, steer
 from navlab.local.registry import register
-from navlab.sim.robot import Command, State, wrap_angle
+from navlab.robot.model import Command, State, wrap_angle
 
 __all__ = ["SITUATIONS", "NearnessDiagram", "analyse", "nearness", "regions", "situation"]
 

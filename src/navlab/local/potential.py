@@ -1,6 +1,6 @@
 r"""Artificial potential fields (Khatib 1986) as a controller (``--controller potential``).
 
-The field is :class:`navlab.fields.potential.PotentialField`, the one implementation
+The field is :class:`navlab.cspace.potential.PotentialField`, the one implementation
 that the potential-field planner uses too: an attractive potential towards the goal
 (quadratic within ``d_star``, conic beyond, gain ``zeta``) plus Khatib's repulsive
 potential ``0.5 eta (1/rho - 1/rho0)^2`` on the robot's **clearance** ``rho``: the
@@ -8,12 +8,12 @@ distance from its rim (centre distance minus radius) to an obstacle, within the
 influence distance ``rho0``. The obstacles come from
 
 * ``source: scan`` (the default): the scan's returns
-  (:class:`~navlab.fields.potential.PointObstacles`); with ``combine: sum`` every
+  (:class:`~navlab.cspace.potential.PointObstacles`); with ``combine: sum`` every
   return within ``rho0`` repels, as Khatib sums over obstacles, each weighted by the
   angle its beam covers (``eta`` is per radian of view, so a wall's push does not
   grow with the number of beams); with ``combine: nearest`` only the nearest does;
 * ``source: map``: the robot's known map
-  (:class:`~navlab.fields.potential.GridClearance`, the nearest obstacle square;
+  (:class:`~navlab.cspace.potential.GridClearance`, the nearest obstacle square;
   rebuilt when the map changes).
 
 Each control period the robot heads along the force ``-grad U`` at its centre, at a
@@ -24,7 +24,7 @@ guard (:mod:`navlab.local.reactive`).
 **Local minima.** Where attraction and repulsion balance, the robot stops making
 way: it trembles or circles in place. When its last ``stall_time`` seconds of
 positions stay within ``stall_radius`` of their centroid
-(:func:`navlab.fields.potential.stalled`) the controller stops the robot and reports
+(:func:`navlab.cspace.potential.stalled`) the controller stops the robot and reports
 the place: the event ``local minimum`` (``where``: the point of least potential among
 those positions) and ``Command.flag = "stuck"``, which ends the run with the reason
 ``stuck``. A field that keeps the robot oscillating wider than that ends in the
@@ -44,11 +44,11 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from navlab.core.errors import InvalidOption
-from navlab.fields.potential import GridClearance, PointObstacles, PotentialField, stalled
+from navlab.cspace.potential import GridClearance, PointObstacles, PotentialField, stalled
 from navlab.local.base import Controller, Observation
 from navlab.local.reactive import LocalGoal, scan_xy, steer
 from navlab.local.registry import register
-from navlab.sim.robot import Command, RobotSpec, State
+from navlab.robot.model import Command, RobotSpec, State
 
 __all__ = ["PotentialController", "RimClearance"]
 
@@ -58,8 +58,8 @@ _FULL = 0.5   # metres from the goal where the attraction alone still drives at 
 class RimClearance:
     """A clearance source measured from the robot's rim: ``rho - radius`` (metres).
 
-    Wraps a :class:`~navlab.fields.potential.PointObstacles` (metres) or a
-    :class:`~navlab.fields.potential.GridClearance` with its map's frame (cells, ``y``
+    Wraps a :class:`~navlab.cspace.potential.PointObstacles` (metres) or a
+    :class:`~navlab.cspace.potential.GridClearance` with its map's frame (cells, ``y``
     down the rows), so that the shared field repels on the robot's clearance.
 
     Examples

@@ -27,7 +27,7 @@ from navlab.local.base import Controller, Observation, PathCursor
 from navlab.local.dwa._kernels import evaluate
 from navlab.local.dwa.window import brake
 from navlab.local.registry import register
-from navlab.sim.robot import Command, State, wrap_angle
+from navlab.robot.model import Command, State, wrap_angle
 
 __all__ = ["PurePursuit"]
 

@@ -32,7 +32,7 @@ from numpy.typing import NDArray
 from navlab.local.base import Observation, PathCursor
 from navlab.local.dwa._kernels import evaluate
 from navlab.local.dwa.window import brake
-from navlab.sim.robot import Command, RobotSpec, State, wrap_angle
+from navlab.robot.model import Command, RobotSpec, State, wrap_angle
 
 __all__ = ["LocalGoal", "free_distance", "guard", "scan_xy", "steer"]
 

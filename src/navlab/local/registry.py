@@ -13,7 +13,7 @@ from typing import Any
 
 from navlab.core.errors import InvalidOption
 from navlab.local.base import Controller
-from navlab.sim.robot import RobotSpec
+from navlab.robot.model import RobotSpec
 
 __all__ = ["get", "make", "names", "register"]
 

@@ -56,7 +56,7 @@ from numpy.typing import NDArray
 from navlab.local.base import Controller, Observation
 from navlab.local.reactive import LocalGoal, scan_xy, steer
 from navlab.local.registry import register
-from navlab.sim.robot import Command, State
+from navlab.robot.model import Command, State
 
 __all__ = ["VFHPlus", "angular_distance", "valleys"]
 

@@ -138,7 +138,8 @@ def postprocess(
     --------
     >>> import numpy as np
     >>> from navlab.core.grid import GridMap
-    >>> from navlab.cspace import CSpace, plan_robot
+    >>> from navlab.cspace import CSpace
+    >>> from navlab.planners.objectives import plan_robot
     >>> occ = np.zeros((20, 20), bool); occ[5:15, 8:12] = True
     >>> plan = plan_robot(GridMap.from_occupancy(occ, resolution=0.1), (0, 10), (19, 10),
     ...                   radius=0.2)

@@ -2,10 +2,10 @@
 
 * :mod:`navlab.sim.world`: the true map, unforeseen obstacles, moving obstacles;
   exact collisions along the motion.
-* :mod:`navlab.sim.robot`: holonomic and differential-drive discs with velocity and
+* :mod:`navlab.robot.model`: holonomic and differential-drive discs with velocity and
   acceleration limits, integrated exactly.
 * :mod:`navlab.sim.sensor`: a range scanner cast exactly on the true world, a bumper.
-* :mod:`navlab.sim.knowledge`: the robot's known map, learned from its scans.
+* :mod:`navlab.perception.known_map`: the robot's known map, learned from its scans.
 * :mod:`navlab.sim.scenario`: scenario files (YAML) and the built-in scenarios.
 * :mod:`navlab.sim.navigator`: one run: sense, plan and re-plan, control, move.
 
@@ -17,9 +17,10 @@ Examples
 (True, 'goal reached', 0)
 """
 
-from navlab.sim.knowledge import KnownMap
-from navlab.sim.robot import Command, RobotSpec, State
-from navlab.sim.sensor import Bumper, RangeScanner, Scan
+from navlab.perception.known_map import KnownMap
+from navlab.robot.model import Command, RobotSpec, State
+from navlab.robot.scan import Scan
+from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MovingDisc, Shape, World
 
 # The navigator and the scenario files stand on navlab.local (the controllers), which

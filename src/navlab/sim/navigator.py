@@ -4,7 +4,7 @@ One run (:func:`simulate`, or :class:`Navigation` a period at a time) is a pure 
 of its scenario and seed:
 
 1. **Sense**: the range scan (and bumper) at the robot's pose; the scan is written
-   into the robot's known map (:class:`~navlab.sim.knowledge.KnownMap`).
+   into the robot's known map (:class:`~navlab.perception.known_map.KnownMap`).
 2. **Plan** (when the scenario has a planner): on the known map with its obstacles
    grown by the robot's radius plus ``planner.margin`` (:mod:`navlab.cspace`), with
    any registered planner and objective, from the robot's cell (or the nearest free
@@ -42,10 +42,10 @@ from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
 from navlab.local.base import Controller, Observation, PathCursor
-from navlab.sim.knowledge import KnownMap
-from navlab.sim.robot import Command, State, apply_limits, integrate, motion
+from navlab.perception.known_map import KnownMap
+from navlab.robot.model import Command, State, apply_limits, integrate, motion
+from navlab.robot.scan import Scan
 from navlab.sim.scenario import REPLANNERS, Scenario
-from navlab.sim.sensor import Scan
 from navlab.sim.world import World
 
 __all__ = ["REASONS", "REPLANNERS", "GlobalPlanner", "Navigation", "PlanRecord", "SimRun",
@@ -140,8 +140,8 @@ class GlobalPlanner:
     def plan(self, known: KnownMap, start_xy: tuple[float, float],
              goal_xy: tuple[float, float]) -> tuple[bool, NDArray[np.float64], float, int, str]:
         """``(found, path_xy, time_ms, expanded, note)`` from ``start_xy`` to ``goal_xy``."""
-        from navlab.cspace import plan_in_space
         from navlab.path.simplify import shortcut
+        from navlab.planners.objectives import plan_in_space
 
         f = known.frame
         space = self.space(known)
@@ -308,7 +308,7 @@ class Navigation:
     :func:`simulate`'s with the same scenario and seed.
 
     Parameters are :func:`simulate`'s. The attributes a caller reads while it runs:
-    ``t``, ``state`` (:class:`~navlab.sim.robot.State`), ``path`` (the global plan,
+    ``t``, ``state`` (:class:`~navlab.robot.model.State`), ``path`` (the global plan,
     metres, or ``None``), ``path_version``, ``scan`` (the latest
     :class:`~navlab.sim.sensor.Scan`), ``known`` (:class:`KnownMap`), ``last_changed``
     (the known-map cells the latest step changed, rows ``(x, y, blocked)``), ``done``

@@ -82,7 +82,7 @@ import yaml
 
 from navlab.core.errors import InvalidOption, MapFormatError, NavlabError
 from navlab.core.grid import GridMap
-from navlab.sim.robot import KINDS, RobotSpec
+from navlab.robot.model import KINDS, RobotSpec
 from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MODES, MovingDisc, Shape, World, rasterize
 
@@ -558,7 +558,7 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
 
 def _check_endpoints(doc: _Doc, s: Scenario) -> None:
     """Start and goal on the map; the robot's disc at the start free in the true world."""
-    from navlab.sim.world import Frame
+    from navlab.geometry.frame import Frame
 
     f = Frame(s.known)
     xmin, xmax, ymin, ymax = f.extent

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
-from typing import Any, NamedTuple
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
@@ -22,44 +22,10 @@ from numpy.typing import NDArray
 from navlab.core.errors import InvalidOption
 from navlab.geometry.raycast import EPS, _first_hits
 from navlab.geometry.sweep import ray_disc_distance
+from navlab.robot.scan import Scan
 from navlab.sim.world import World
 
-__all__ = ["Bumper", "RangeScanner", "Scan"]
-
-
-class Scan(NamedTuple):
-    """One range scan.
-
-    Attributes
-    ----------
-    origin : (float, float)
-        Where it was taken, metres.
-    heading : float
-        The robot's heading then, radians.
-    angles : ndarray of float64, shape (n,)
-        Beam directions relative to the heading, radians.
-    ranges : ndarray of float64, shape (n,)
-        Metres; ``inf`` where nothing was hit within the range.
-    max_range : float
-    """
-
-    origin: tuple[float, float]
-    heading: float
-    angles: NDArray[np.float64]
-    ranges: NDArray[np.float64]
-    max_range: float
-
-    @property
-    def hits(self) -> NDArray[np.bool_]:
-        """Which beams returned."""
-        return np.isfinite(self.ranges)
-
-    def points(self) -> NDArray[np.float64]:
-        """The returns as world points ``(k, 2)``, metres."""
-        h = self.hits
-        a = self.heading + self.angles[h]
-        r = self.ranges[h]
-        return np.stack([self.origin[0] + r * np.cos(a), self.origin[1] + r * np.sin(a)], axis=1)
+__all__ = ["Bumper", "RangeScanner"]
 
 
 def _number(value: Any, name: str, *, lo: float, strict: bool, hi: float = math.inf) -> float:

@@ -39,8 +39,8 @@ from navlab.viz.plot import (
 from navlab.viz.view import View, view_box
 
 if TYPE_CHECKING:  # pragma: no cover
-    from navlab.cspace.objectives import RobotPlan
     from navlab.path.postprocess import ProcessedPath
+    from navlab.planners.objectives import RobotPlan
 
 __all__ = ["OBJECTIVE_COLORS", "plot_robot_plans"]
 
@@ -204,7 +204,7 @@ def plot_robot_plans(
     --------
     >>> import numpy as np
     >>> from navlab.core.grid import GridMap
-    >>> from navlab.cspace import plan_robot
+    >>> from navlab.planners.objectives import plan_robot
     >>> occ = np.zeros((20, 20), bool); occ[8:12, 8:12] = True
     >>> grid = GridMap.from_occupancy(occ, resolution=0.1)
     >>> plans = [plan_robot(grid, (0, 19), (19, 0), radius=0.2, objective=o)

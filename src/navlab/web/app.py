@@ -224,6 +224,6 @@ def create_app(limits: Limits | None = None, *, workers: int | None = None) -> A
 
 
 def _version() -> str:
-    from navlab import __version__
+    from navlab.core.version import __version__
 
     return __version__

@@ -216,7 +216,8 @@ def plan_request(req: dict[str, Any], limits: Limits) -> dict[str, Any]:
     opts = _options(req)
     budget = _budget(req, limits)
     if radius > 0 or req.get("objective") not in (None, "shortest"):
-        from navlab.cspace import CSpace, plan_in_space
+        from navlab.cspace import CSpace
+        from navlab.planners.objectives import plan_in_space
 
         space = _run_option_error(CSpace, grid, radius)
         rp = _run_option_error(
@@ -311,7 +312,7 @@ def load_builtin(name: str) -> dict[str, Any]:
 
     Robot maps give their resolution; the simulator's maps also the true world.
     """
-    from navlab import builtin
+    from navlab.io import builtin
 
     if name in ("study-1", "study-2"):
         st = builtin.study_scenarios()[int(name[-1]) - 1]

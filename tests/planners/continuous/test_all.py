@@ -157,7 +157,8 @@ def test_trees_and_roadmaps_travel_in_the_result():
 
 
 def test_world_and_radius_take_them_like_any_other():
-    from navlab.cspace import CSpace, plan_in_space
+    from navlab.cspace import CSpace
+    from navlab.planners.objectives import plan_in_space
 
     occ = np.zeros((40, 40), bool)
     occ[10:30, 18:22] = True

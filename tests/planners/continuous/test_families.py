@@ -12,8 +12,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from navlab import GridMap, PlanStatus, plan
-from navlab.cspace import CSpace, plan_in_space
+from navlab.cspace import CSpace
 from navlab.path.metrics import path_metrics
+from navlab.planners.objectives import plan_in_space
 from navlab.planners.sampling.prm import PRMRoadmap
 from tests.planners.continuous.reference import first_collision
 from tests.reference import distance, free_cells
@@ -234,7 +235,7 @@ def test_potential_field_slides_past_an_obstacle_beside_its_line():
 
 
 def test_the_potential_gradient_is_the_derivative_of_the_potential():
-    from navlab.fields import GridClearance, PointObstacles, PotentialField
+    from navlab.cspace.potential import GridClearance, PointObstacles, PotentialField
 
     rng = np.random.default_rng(0)
     occ = rng.random((20, 20)) < 0.1
@@ -252,7 +253,7 @@ def test_the_potential_gradient_is_the_derivative_of_the_potential():
 
 
 def test_point_obstacles_see_the_same_distance_as_the_grid():
-    from navlab.fields import GridClearance, PointObstacles
+    from navlab.cspace.potential import GridClearance, PointObstacles
 
     occ = np.zeros((15, 15), bool)
     occ[7, 7] = True

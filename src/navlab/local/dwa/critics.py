@@ -29,7 +29,7 @@ import math
 from typing import Any
 
 from navlab.core.jit import njit
-from navlab.sim.robot import wrap_angle
+from navlab.robot.model import wrap_angle
 
 __all__ = [
     "clearance",

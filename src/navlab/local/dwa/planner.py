@@ -50,7 +50,7 @@ from navlab.local.dwa._kernels import (
 from navlab.local.dwa.window import candidates
 from navlab.local.navfn import NavigationFunction
 from navlab.local.registry import register
-from navlab.sim.robot import Command, State
+from navlab.robot.model import Command, State
 
 __all__ = ["DWA"]
 

@@ -26,7 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navlab.local.dwa._kernels import window_grid
-from navlab.sim.robot import RobotSpec, State
+from navlab.robot.model import RobotSpec, State
 
 __all__ = ["Window", "admissible", "brake", "candidates", "dynamic_window", "stopping_distances"]
 
@@ -45,7 +45,7 @@ def dynamic_window(robot: RobotSpec, state: State, dt: float) -> Window:
 
     Examples
     --------
-    >>> from navlab.sim.robot import RobotSpec, State
+    >>> from navlab.robot.model import RobotSpec, State
     >>> dynamic_window(RobotSpec(max_accel=1.0, max_alpha=2.0), State(0, 0, 0, v=0.3), 0.1)
     Window(v_lo=0.2, v_hi=0.4, w_lo=-0.2, w_hi=0.2)
     """

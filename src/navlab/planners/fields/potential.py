@@ -1,9 +1,9 @@
 """Field planners: potential-field descent and the navigation function.
 
 * ``potential-field``: normalised gradient descent on Khatib's attractive plus
-  repulsive potential (:mod:`navlab.fields.potential`, the one implementation that the
+  repulsive potential (:mod:`navlab.cspace.potential`, the one implementation that the
   potential-field controller shares), the repulsion from the C-space obstacles of the
-  map (:class:`navlab.fields.potential.GridClearance`, the map edge a wall). Every step
+  map (:class:`navlab.cspace.potential.GridClearance`, the map edge a wall). Every step
   is a free segment (the validity checker halves a step that would touch a blocked
   cell). It is not complete: where attraction and repulsion balance (in front of a
   U-shaped obstacle, say) it stalls. That is reported as a result, not an exception:
@@ -56,7 +56,7 @@ def potential_field(problem: Problem, *, budget: Budget | None = None, record: b
     >>> r.status.value, r.notes[0].split(":")[0]             # stuck inside the U
     ('local_minimum', 'local minimum at 11.5,10.0 cells')
     """
-    from navlab.fields.potential import GridClearance, PotentialField, descend
+    from navlab.cspace.potential import GridClearance, PotentialField, descend
 
     algorithm = "potential-field"
     t0 = time.perf_counter()

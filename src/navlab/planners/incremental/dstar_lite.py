@@ -70,7 +70,7 @@ class DStarLite(LifelongSearch):
 
     def __init__(self, grid: GridMap, start: Sequence[int], goal: Sequence[int],
                  moves: MoveModel | None = None, **move_options: Any):
-        warm_up()
+        warm_up(type(self))
         super().__init__(grid, start, goal, moves, **move_options)
         self.root = self.index(self.goal)      # s_goal
         self.focus = self.index(self.start)    # s_start

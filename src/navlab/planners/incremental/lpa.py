@@ -55,7 +55,7 @@ class LPAStar(LifelongSearch):
 
     def __init__(self, grid: GridMap, start: Sequence[int], goal: Sequence[int],
                  moves: MoveModel | None = None, **move_options: Any):
-        warm_up()
+        warm_up(type(self))
         super().__init__(grid, start, goal, moves, **move_options)
         self.root = self.index(self.start)
         self.focus = self.index(self.goal)

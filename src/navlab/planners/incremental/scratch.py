@@ -48,7 +48,7 @@ class AStarReplanner(Replanner):
 
     def __init__(self, grid: GridMap, start: Sequence[int], goal: Sequence[int],
                  moves: MoveModel | None = None, **move_options: Any):
-        warm_up()
+        warm_up(type(self))
         super().__init__(grid, start, goal, moves, **move_options)
         self._ws = Workspace(self.n)
         self._has_cost = grid.cost is not None

@@ -1,27 +1,30 @@
-"""Compile (or load from numba's cache) the incremental kernels before anything is timed."""
+"""Compile (or load from numba's cache) a re-planner's kernels before anything is timed."""
 
 from __future__ import annotations
 
-_DONE: list[bool] = []
+from typing import Any
+
+_DONE: set[type] = set()
 
 
-def warm_up() -> None:
-    """Run every kernel once on a tiny map, once per process."""
-    if _DONE:
+def warm_up(cls: type) -> None:
+    """Run re-planner class ``cls`` once on a tiny map, once per process.
+
+    Called by each re-planner's constructor with its own class (this module imports
+    none of them): the first re-planner a process builds pays numba's compilation or
+    cache load here, outside every figure it reports.
+    """
+    if cls in _DONE:
         return
-    _DONE.append(True)
+    _DONE.add(cls)
     import numpy as np
 
     from navlab.core.grid import GridMap
     from navlab.core.problem import MoveModel
-    from navlab.planners.incremental.dstar_lite import DStarLite
-    from navlab.planners.incremental.lpa import LPAStar
-    from navlab.planners.incremental.scratch import AStarReplanner
 
     grid = GridMap.from_occupancy(np.zeros((3, 4), dtype=bool))
-    for cls in (DStarLite, LPAStar, AStarReplanner):
-        p = cls(grid, (0, 0), (3, 2), MoveModel())
-        p.replan(record=True)
-        p.update([(1, 1)], blocked=True)
-        p.move_to((0, 1))
-        p.replan()
+    p: Any = cls(grid, (0, 0), (3, 2), MoveModel())
+    p.replan(record=True)
+    p.update([(1, 1)], blocked=True)
+    p.move_to((0, 1))
+    p.replan()

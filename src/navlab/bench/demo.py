@@ -24,20 +24,20 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from navlab.builtin import (
+from navlab.bench.tables import format_table
+from navlab.core.grid import GridMap
+from navlab.core.problem import MoveModel, Problem
+from navlab.core.result import PlanResult
+from navlab.io.builtin import (
     MOVINGAI_MODEL,
     STUDY_MODEL,
     StudyScenario,
     movingai_arena,
     study_scenarios,
 )
-from navlab.core.grid import GridMap
-from navlab.core.problem import MoveModel, Problem
-from navlab.core.result import PlanResult
 from navlab.path.validate import check_path
 from navlab.planners import registry
 from navlab.planners.api import compare
-from navlab.report import format_table
 
 __all__ = ["DemoReport", "explain_study", "robot_arena_section", "run_demo",
            "uncertainty_section"]
@@ -257,10 +257,11 @@ def robot_arena_section(out: Path, say: Echo, report: DemoReport) -> None:
     safest path (line-of-sight shortcut, smoothing, 0.25 m waypoint spacing), prints
     lengths and clearances, and draws both in ``robot-arena.png``.
     """
-    from navlab.builtin import arena_room
-    from navlab.cspace import OBJECTIVES, CSpace, plan_in_space
+    from navlab.cspace import CSpace
     from navlab.geometry import polyline_box_distance
+    from navlab.io.builtin import arena_room
     from navlab.path import postprocess
+    from navlab.planners.objectives import OBJECTIVES, plan_in_space
     from navlab.viz.robot import plot_robot_plans
 
     sc = arena_room()

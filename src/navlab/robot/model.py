@@ -250,12 +250,10 @@ def integrate(spec: RobotSpec, state: State, cmd: Command, t: float) -> State:
         return State(state.x + cmd.vx * t, state.y + cmd.vy * t, th,
                      math.hypot(cmd.vx, cmd.vy), cmd.omega, cmd.vx, cmd.vy)
     v, w = cmd.v, cmd.omega
-    if abs(w) <= 1e-12:
-        x = state.x + v * t * math.cos(th0)
-        y = state.y + v * t * math.sin(th0)
-    else:
-        r = v / w
-        a = th0 + w * t
-        x = state.x + r * (math.sin(a) - math.sin(th0))
-        y = state.y - r * (math.cos(a) - math.cos(th0))
+    # The arc's chord, written without the cancellation of (v / w) (sin(th0 + w t) -
+    # sin(th0)) at small w: the chord is v t sinc(w t / 2) long, at th0 + w t / 2.
+    half = 0.5 * w * t
+    chord = v * t * (math.sin(half) / half if half != 0.0 else 1.0)
+    x = state.x + chord * math.cos(th0 + half)
+    y = state.y + chord * math.sin(th0 + half)
     return State(x, y, th, v, w, v * math.cos(th), v * math.sin(th))

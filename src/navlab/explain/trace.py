@@ -1,57 +1,8 @@
-"""A search, step by step, as the textbooks write it (``navlab explain``).
+"""The trace of a graph search, one expansion per step: :func:`explain`, :class:`Trace`."""
 
-:func:`explain` runs one of navlab's own compiled graph-search kernels
-(:mod:`navlab.planners.graph._core`) *one expansion per call*. The kernels are
-resumable and keep all their state in arrays (costs ``g``, ``parent`` links,
-``seen`` generation stamps, the priority queue), so between two calls the state can
-be read: the node taken from OPEN, the neighbours it generated (newly stamped) or
-updated (``g`` lowered, or for DFS re-parented), the OPEN list in the order the queue
-would hand its nodes out (ties included), and CLOSED. No second, teaching-only search
-is involved: the kernel, the queue and its tie-breaking are those that
-:func:`navlab.plan` runs with the same arguments, and :func:`explain` checks that
-the path it traces back through the parents is the one :func:`navlab.plan` returns.
-
-What the queues order by (``f = wg * g + wh * h``):
-
-==================  ===================================================================
-planner             OPEN is
-==================  ===================================================================
-bfs                 a FIFO queue (oldest first)
-dfs                 a LIFO stack (newest first; neighbours pushed E, W, S, N, SE, SW,
-                    NE, NW in reverse, so E is tried first); a node may be re-parented
-                    by every expansion that reaches it until it is expanded
-dijkstra            a bucket queue on ``floor(g)`` (Dial), newest first within a bucket,
-                    or a heap on ``g`` when cell costs exceed 64
-greedy              a heap on ``h``; among equal keys the older entry first (heap order)
-astar               with integer keys (4-connected, or diagonal cost 1, no cost layer)
-                    a bucket queue on ``f``, newest first among equal ``f``; otherwise a
-                    4-ary heap on ``f`` whose pushes climb above equal keys
-jps                 a 4-ary heap on ``f = g + h`` (octile) over *jump points*, older
-                    first among equal keys; a step's generated nodes are the jump points
-                    found from the node taken, listed by direction (E, W, S, N, SE, SW,
-                    NE, NW), each with the jump point it came from as parent
-==================  ===================================================================
-
-The OPEN order reported is the order of successive pops from a copy of the queue as
-it stands, so it is exactly the order in which the kernel would expand those nodes
-if nothing new arrived; the next step's node is always the head of the previous
-step's OPEN (:func:`explain` checks this).
-
-Examples
---------
->>> import numpy as np
->>> from navlab import GridMap
->>> t = explain(GridMap.from_occupancy(np.zeros((1, 3), bool)), (0, 0), (2, 0), "bfs")
->>> [s.node.cell for s in t.steps], t.cost
-([(0, 0), (1, 0), (2, 0)], 2.0)
->>> [e.cell for e in t.steps[0].generated], [e.cell for e in t.steps[0].open]
-([(1, 0)], [(1, 0)])
-"""
 
 from __future__ import annotations
 
-import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -72,7 +23,7 @@ __all__ = [
     "Trace",
     "Update",
     "explain",
-    "format_trace",
+    "open_cells",
 ]
 
 #: The planners that :func:`explain` traces.
@@ -662,98 +613,6 @@ def _check_against_plan(k: _Kernel, trace: Trace) -> None:
         raise AssertionError(  # pragma: no cover - the trace and the planner diverged
             f"explain: the traced {trace.algorithm} run ({len(trace.steps)} expansions) "
             f"differs from navlab.plan's ({r.expanded} expansions, {r.status.value})")
-
-
-# ---------------------------------------------------------------------- text
-def _n(v: float) -> str:
-    if not math.isfinite(v):
-        return "inf"
-    s = f"{v:.3f}".rstrip("0").rstrip(".")
-    return "0" if s == "-0" else s
-
-
-def _c(cell: Cell | None) -> str:
-    return "-" if cell is None else f"{cell[0]},{cell[1]}"
-
-
-def _table(rows: list[list[str]], indent: str = "  ") -> list[str]:
-    widths = [max(len(r[i]) for r in rows) for i in range(len(rows[0]))]
-    return [indent + "  ".join(c.ljust(w) for c, w in zip(r, widths, strict=True)).rstrip()
-            for r in rows]
-
-
-def format_trace(trace: Trace, *, echo: Callable[[str], None] = print,
-                 max_list: int = 12) -> None:
-    """The trace as text: a header, then one small table per step, then the path.
-
-    ``max_list`` caps how many OPEN and CLOSED entries each step lists (the rest
-    are counted); 0 lists them all.
-    """
-    g = trace.grid
-    name = g.name or "map"
-    label = trace.algorithm
-    if trace.algorithm == "astar" and trace.wh != 1:
-        label = f"weighted A* (w = {trace.wh:g})"
-    m = trace.moves
-    echo(f"{label} on {name} ({g.width}x{g.height}), start {_c(trace.start)}, "
-         f"goal {_c(trace.goal)}")
-    echo(f"  moves: {m.describe()}")
-    if trace.algorithm not in ("bfs", "dfs"):
-        echo(f"  f = {_f_text(trace.wg, trace.wh)}, h = {trace.heuristic}")
-    echo(f"  OPEN: {trace.queue}")
-    for note in trace.notes:
-        echo(f"  note: {note}")
-    echo(f"  start: OPEN = [{_c(trace.start)}]")
-
-    def lst(entries: list[Entry]) -> str:
-        shown = entries if max_list <= 0 else entries[:max_list]
-        key = "g" if trace.algorithm in ("bfs", "dfs") else "f"
-        text = " ".join(f"{_c(e.cell)}({key}={_n(getattr(e, key))})" for e in shown)
-        if len(shown) < len(entries):
-            text += f" ... (+{len(entries) - len(shown)})"
-        return text or "(empty)"
-
-    informed = trace.algorithm not in ("bfs", "dfs")  # the others have no h, f = g
-    for s in trace.steps:
-        echo("")
-        e = s.node
-        goal = "  <- the goal: stop" if s.goal_reached else ""
-        hf = f" h={_n(e.h)} f={_n(e.f)}" if informed else ""
-        echo(f"step {s.index}: take {_c(e.cell)} from OPEN  g={_n(e.g)}{hf} "
-             f"parent={_c(e.parent)}{goal}")
-        rows = [["", "cell", "g", "h", "f", "parent"]]
-        for x in s.generated:
-            rows.append(["new", _c(x.cell), _n(x.g), _n(x.h), _n(x.f), _c(x.parent)])
-        for u in s.updated:
-            rows.append(["better" if u.g < u.old_g else "re-parent", _c(u.cell),
-                         f"{_n(u.old_g)} -> {_n(u.g)}", _n(u.h),
-                         f"{_n(u.old_f)} -> {_n(u.f)}",
-                         f"{_c(u.old_parent)} -> {_c(u.parent)}"])
-        if not informed:
-            rows = [[r[0], r[1], r[2], r[5]] for r in rows]
-        if len(rows) > 1:
-            for line in _table(rows):
-                echo(line)
-        elif not s.goal_reached:
-            echo("  no new or better neighbours")
-        echo(f"  OPEN   ({len(s.open)}): {lst(s.open)}")
-        closed = s.closed if max_list <= 0 else s.closed[-max_list:]
-        more = "" if len(closed) == len(s.closed) else f"({len(s.closed) - len(closed)} earlier) "
-        echo(f"  CLOSED ({len(s.closed)}): {more}{' '.join(_c(c) for c in closed)}")
-    echo("")
-    if not trace.complete:
-        echo(f"(trace stopped after {len(trace.steps)} steps; navlab plan expands "
-             f"{trace.result.expanded})")
-    if trace.path is not None:
-        if trace.complete:
-            chain = " <- ".join(_c(c) for c in reversed(trace.path))
-            echo(f"path traced back through the parents: {chain}")
-        which = "start first" if trace.complete else "of the whole search, as navlab plan finds it"
-        echo(f"path ({which}): {' '.join(_c(c) for c in trace.path)}")
-        echo(f"cost {_n(float(trace.cost or 0.0))}, {len(trace.path) - 1} moves, "
-             f"{trace.result.expanded} expansions")
-    else:
-        echo(f"no path: {trace.result.status.value} after {trace.result.expanded} expansions")
 
 
 def open_cells(trace: Trace, step: int) -> NDArray[np.int64]:

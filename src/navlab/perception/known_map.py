@@ -21,9 +21,9 @@ from numpy.typing import NDArray
 
 from navlab.core.grid import GridMap
 from navlab.core.jit import njit
+from navlab.geometry.frame import Frame
 from navlab.geometry.raycast import EPS, _walk
-from navlab.sim.sensor import Scan
-from navlab.sim.world import Frame
+from navlab.robot.scan import Scan
 
 __all__ = ["KnownMap"]
 
@@ -89,7 +89,7 @@ class KnownMap:
 
     Examples
     --------
-    >>> from navlab.sim.sensor import Scan
+    >>> from navlab.robot.scan import Scan
     >>> g = GridMap.from_occupancy(np.zeros((5, 10), bool), resolution=0.1)
     >>> km = KnownMap(g)
     >>> scan = Scan((0.05, 0.25), 0.0, np.array([0.0]), np.array([0.5]), 1.0)
