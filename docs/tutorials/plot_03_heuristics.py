@@ -7,7 +7,7 @@ exact obstacle-free distance of the move model is the best admissible one:
 Manhattan (``dx + dy``) on a 4-connected grid, octile (``max + (d - 1) min``) on an
 8-connected grid with diagonal cost ``d``, which is Chebyshev (``max``) when ``d = 1``.
 Euclidean distance is admissible but weaker; Manhattan on an 8-connected grid
-overestimates (one diagonal step costs :math:`\\sqrt 2`, Manhattan counts 2), and
+overestimates (one diagonal step costs √2, Manhattan counts 2), and
 then A* may return a longer path. navlab says so in the result.
 """
 

@@ -39,7 +39,8 @@ for s in cmp.stats:
 # The policy's arrows and some of each strategy's runs (``navlab policy --plot``):
 png = plot_execution(cmp, Path(tempfile.mkdtemp()) / "execution.png", traces=10)
 image = plt.imread(png)
-fig, ax = plt.subplots(figsize=(12, 12 * image.shape[0] / image.shape[1]))
+# (shown at its own size: one pixel of the picture a pixel of the page)
+fig, ax = plt.subplots(figsize=(image.shape[1] / 100, image.shape[0] / 100), dpi=100)
 ax.imshow(image)
 ax.set_axis_off()
 fig.subplots_adjust(0, 0, 1, 1)

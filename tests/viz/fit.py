@@ -115,3 +115,52 @@ def assert_fits(fig: Figure) -> None:
             if leg in fig.legends and ax.get_navigate():
                 assert not lb.overlaps(ax.get_window_extent(renderer)), (
                     f"the legend covers the panel {ax.get_title()!r}")
+
+
+DOCS_WIDTH_PX = 800.0
+MIN_DISPLAYED_PT = 10.0
+
+
+def displayed_texts(fig: Figure) -> list[tuple[float, str]]:
+    """Each visible text's size in points as the docs show the figure, smallest first.
+
+    The docs show a figure at most 800 px wide: a wider one is shrunk, and its text
+    with it, by ``800 / width``. Tick labels count only where their axis draws them.
+    """
+    render(fig)
+    scale = min(1.0, DOCS_WIDTH_PX / fig.bbox.width)
+    out: list[tuple[float, str]] = []
+    seen: set[int] = set()
+
+    def add(t: Text) -> None:
+        if id(t) in seen or not t.get_visible() or not t.get_text().strip():
+            return
+        seen.add(id(t))
+        out.append((float(t.get_fontsize()) * scale, t.get_text()[:40]))
+
+    def walk(artist: Any) -> None:
+        for child in artist.get_children():
+            if not child.get_visible():
+                continue
+            if isinstance(child, Axis):
+                # the ticks drawn (matplotlib keeps spare tick objects off the drawing)
+                if not child.axes.axison:  # set_axis_off(): nothing of it is drawn
+                    continue
+                for t in child.get_ticklabels(minor=False) + child.get_ticklabels(minor=True):
+                    add(t)
+                add(child.label)
+                add(child.get_offset_text())
+                continue
+            if isinstance(child, Text):
+                add(child)
+            walk(child)
+
+    walk(fig)
+    return sorted(out)
+
+
+def small_texts(fig: Figure, limit: float = MIN_DISPLAYED_PT) -> list[str]:
+    """Descriptions of the texts smaller than ``limit`` points as the docs show ``fig``."""
+    px = fig.bbox.width
+    return [f"{text!r}: {pt:.1f} pt displayed (figure {px:.0f} px wide)"
+            for pt, text in displayed_texts(fig) if pt < limit - 1e-6]

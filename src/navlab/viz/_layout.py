@@ -1,5 +1,10 @@
 """Shared layout helpers: legends and titles that fit their figure, unknown-cell colours.
 
+Font sizes: every text of a navlab figure is at least :data:`MIN_TEXT_PT` points when
+the figure is shown :data:`DOCS_WIDTH_PX` pixels wide or narrower (the docs' content
+column), so :func:`font_pt` scales a size by ``max(1, figure width / 800 px)``: a figure
+wider than that is shown shrunk, and its text is that much larger to stay readable.
+
 Text is measured with the figure's own renderer (matplotlib's Agg, no GUI), so the
 fitting does not depend on a backend. A legend or title is measured alone, before the
 constrained layout runs: its size depends only on its text and font.
@@ -28,6 +33,33 @@ UNKNOWN_FREE_COLOR = "#d6d6d6"
 
 #: Room kept free at each side of the figure, in points (constrained layout's pad is 3).
 _SIDE_PAD_PT = 6.0
+
+#: Width (pixels) at which the docs show a figure at most: their content column.
+DOCS_WIDTH_PX = 800.0
+#: Smallest font size (points) of any text, at the size the docs show the figure.
+MIN_TEXT_PT = 10.0
+
+
+def root_figure(obj: Any) -> Figure:
+    """The top-level figure of a figure, subfigure or axes."""
+    fig = obj if isinstance(obj, Figure) else obj.figure
+    while not isinstance(fig, Figure):  # a SubFigure's .figure is its parent
+        fig = fig.figure
+    return fig
+
+
+def font_scale(obj: Any) -> float:
+    """``max(1, width / DOCS_WIDTH_PX)`` for the figure of ``obj`` (figure, axes)."""
+    return max(1.0, float(root_figure(obj).bbox.width) / DOCS_WIDTH_PX)
+
+
+def font_pt(obj: Any, size: float = MIN_TEXT_PT) -> float:
+    """A font size for the figure of ``obj``: ``size`` (points) times :func:`font_scale`.
+
+    With ``size`` at least :data:`MIN_TEXT_PT`, the text is at least that size when the
+    figure is shown at most :data:`DOCS_WIDTH_PX` pixels wide.
+    """
+    return size * font_scale(obj)
 
 
 def unknown_colors(grid: GridMap) -> NDArray[np.float64]:
@@ -92,10 +124,17 @@ def fit_titles(fig: Figure, ncols: int = 1) -> None:
     """Wrap the axes titles to their panel's share of the width, the suptitle to the figure."""
     side = 2 * _SIDE_PAD_PT * fig.dpi / 72.0
     panel = (fig.bbox.width - side) / max(ncols, 1)
+    engine = fig.get_layout_engine()
+    if engine is not None and any(ax.title.get_text() for ax in fig.axes):
+        engine.execute(fig)  # the panels' slots (colour bars and labels take their share)
     for ax in fig.axes:
         title = ax.title
         if title.get_text():
-            wrap_text(fig, title, panel * 0.96)
+            # the slot the layout gave the panel (a panel of equal aspect is centred in
+            # it, and so is its title)
+            slot = ax.get_position(original=True).width * fig.bbox.width
+            width = min(panel, slot) if engine is not None else panel
+            wrap_text(fig, title, width * 0.96)
     sup = getattr(fig, "_suptitle", None)
     if sup is not None and sup.get_text():
         wrap_text(fig, sup, fig.bbox.width - side)

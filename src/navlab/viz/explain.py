@@ -2,9 +2,15 @@
 
 Each frame shows the map (as :func:`navlab.viz.plot.draw_map` draws it), CLOSED
 cells blue, OPEN cells yellow with the next node to expand outlined, the node just
-taken orange, a parent arrow from every generated node to its parent, and (on maps
-of at most 16 cells a side) ``g``, ``h`` and ``f`` written in the cells; the last
-frame adds the path traced back through the parents.
+taken orange, an arrow from every node the step generated (or updated, purple) to its
+parent, and, where they fit at a readable size (10 pt at 800 pixels, on maps of up to
+about 12 cells a side), ``g``, ``h`` and ``f`` written in the cells, one a line; the
+last frame adds the path traced back through the parents.
+
+The labels sit in the middle of their cells and the arrows in the margins between
+them: an arrow to a neighbour is a short one across the edge (or the corner) the two
+cells share, so it never crosses a label. Without labels the arrows run from centre to
+centre.
 """
 
 from __future__ import annotations
@@ -12,16 +18,20 @@ from __future__ import annotations
 import io
 import os
 from collections.abc import Iterator
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 import numpy as np
+from matplotlib.artist import Artist
 from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
-from matplotlib.patches import Patch, Rectangle
+from matplotlib.lines import Line2D
+from matplotlib.patches import FancyArrowPatch, Patch, Rectangle
 
 from navlab.core.errors import InvalidOption
 from navlab.explain import Entry, Trace
+from navlab.viz._layout import font_pt
 from navlab.viz.plot import draw_map
 
 __all__ = ["step_figure", "write_pictures"]
@@ -30,7 +40,13 @@ _CLOSED = (0.62, 0.79, 0.88, 1.0)
 _OPEN = (1.0, 0.89, 0.45, 1.0)
 _CURRENT = (1.0, 0.42, 0.0, 1.0)
 _PATH = "#d62728"
+_ARROW = "0.2"
+_UPDATED = "purple"
 _LABELS_MAX_SIDE = 16
+#: Gap (cell widths) kept between an arrow and the text box of a cell's label.
+_GAP = 0.06
+#: Shortest arrow (points) worth drawing between the labels; else no labels.
+_MIN_ARROW_PT = 9.0
 
 
 def _fmt(v: float) -> str:
@@ -38,37 +54,149 @@ def _fmt(v: float) -> str:
     return s
 
 
-def _label(ax: Any, e: Entry, informed: bool, size: float) -> Any:
+def _label_text(e: Entry, informed: bool) -> str:
+    """A cell's label: ``g``, ``h`` and ``f``, one a line (``g`` alone when uninformed)."""
+    return f"{_fmt(e.g)}\n{_fmt(e.h)}\n{_fmt(e.f)}" if informed else _fmt(e.g)
+
+
+def _entries(trace: Trace) -> list[Entry]:
+    out = list(trace.initial_open)
+    for st in trace.steps:
+        out += [st.node, *st.generated, *st.open]
+    return out
+
+
+@dataclass
+class _Layout:
+    """What every frame of a trace shares: the font size and where labels and arrows go.
+
+    ``tx``, ``ty`` are the half width and half height of the widest label, in cells
+    (labels are centred in their cells); ``None`` when labels are not drawn.
+    """
+
+    fontsize: float
+    informed: bool
+    tx: float | None = None
+    ty: float | None = None
+
+
+def _measure_labels(fig: Figure, trace: Trace, lay: _Layout, cell_px: float) -> None:
+    """Decide whether labels fit their cells (at ``lay.fontsize``) with room for arrows."""
+    g = trace.grid
+    if max(g.width, g.height) > _LABELS_MAX_SIDE:
+        return
+    entries = _entries(trace)
+    if not entries:
+        return
+    lines = [_label_text(e, lay.informed).split("\n") for e in entries]
+    widest = "\n".join(max((ln[i] for ln in lines), key=len) for i in range(len(lines[0])))
+    probe = fig.text(0, 0, widest, ha="center", va="center", fontsize=lay.fontsize,
+                     linespacing=1.0)
+    box = probe.get_window_extent(fig._get_renderer())  # type: ignore[attr-defined]
+    probe.remove()
+    tx, ty = box.width / 2 / cell_px, box.height / 2 / cell_px
+    # the arrows cross the cells' edges (and corners) in the margin the labels leave
+    shortest = 2 * (0.5 - max(tx, ty) - _GAP) * cell_px * 72.0 / fig.dpi
+    if shortest >= _MIN_ARROW_PT:
+        lay.tx, lay.ty = tx, ty
+
+
+def _arrow_ends(cell: tuple[int, int], parent: tuple[int, int],
+                lay: _Layout) -> tuple[tuple[float, float], tuple[float, float]]:
+    """Where the arrow from ``cell`` to ``parent`` starts and ends (data coordinates).
+
+    With labels, a neighbour's arrow is a short one across the edge (or corner) the two
+    cells share, in the margins the labels leave: it never crosses a label. A parent
+    further away (a jump point) gets an arrow from the cell's margin to the parent's.
+    Without labels, from centre to centre, shortened at both ends.
+    """
+    x, y = cell
+    px, py = parent
+    dx, dy = px - x, py - y
+    n = max(abs(dx), abs(dy))
+    if n == 0:
+        return (x, y), (px, py)
+    ux, uy = dx / n, dy / n  # one step along the move (straight or diagonal)
+    if lay.tx is None or lay.ty is None:
+        s = 0.22
+        return (x + s * ux, y + s * uy), (px - s * ux, py - s * uy)
+    # a point c + s * (ux, uy) is clear of c's label beyond s = m (|x| > tx or |y| > ty)
+    if ux and uy:
+        m = min(lay.tx, lay.ty)
+    else:
+        m = lay.tx if ux else lay.ty
+    s0 = m + _GAP
+    return (x + s0 * ux, y + s0 * uy), (px - s0 * ux, py - s0 * uy)
+
+
+def _label(ax: Any, e: Entry, lay: _Layout) -> Any:
     x, y = e.cell
-    text = f"g {_fmt(e.g)}\nh {_fmt(e.h)}\nf {_fmt(e.f)}" if informed else f"g {_fmt(e.g)}"
-    return ax.text(x, y, text, ha="center", va="center", fontsize=size, color="black",
-            linespacing=0.95, zorder=4)
+    return ax.text(x, y, _label_text(e, lay.informed), ha="center", va="center",
+                   fontsize=lay.fontsize, color="black", linespacing=1.0, zorder=4)
 
 
-def _base_figure(trace: Trace, width: float) -> tuple[Figure, Any]:
+def _base_figure(trace: Trace, width: float) -> tuple[Figure, Any, _Layout]:
     """The map, the legend and the markers: what every frame shares."""
     g = trace.grid
-    fig = Figure(figsize=(width, width * g.height / g.width + 0.9), dpi=100)
-    ax = fig.add_axes((0.06, 0.13, 0.9, 0.75))
+    dpi = 100.0
+    fig = Figure(figsize=(width, width), dpi=dpi)
+    fs = font_pt(fig)
+    lay = _Layout(fontsize=fs, informed=trace.algorithm not in ("bfs", "dfs"))
+    line = 1.3 * fs / 72.0  # a line of text, inches
+    handles: list[Artist] = [
+        Patch(color=_CURRENT, label="taken from OPEN"),
+        Patch(color=_OPEN, label="OPEN (dashed: next)"),
+        Patch(color=_CLOSED, label="CLOSED"),
+        Line2D([], [], color=_ARROW, lw=1.1, marker=">", markevery=[1], ms=4,
+               label="to its parent (new)"),
+        Line2D([], [], color=_UPDATED, lw=1.3, marker=">", markevery=[1], ms=4,
+               label="to its parent (updated)"),
+        Line2D([], [], color=_PATH, lw=2.0, alpha=0.8, label="path (last step)"),
+        Line2D([], [], ls="none", marker="o", color="#1a9e3a", label="start"),
+        Line2D([], [], ls="none", marker="*", ms=10, color="#e41a1c", label="goal"),
+    ]
+    left, right, top = 3.4 * line, 0.25, 2.6 * line
+    aw = width - left - right
+    ah = min(aw * g.height / g.width, 1.4 * aw)  # a tall map: narrower than the axes
+    _measure_labels(fig, trace, lay, min(aw / g.width, ah / g.height) * dpi)
+    labels = lay.tx is not None and lay.ty is not None
+    leg = fig.legend(handles=handles, loc="lower center", ncols=3, fontsize=fs,
+                     frameon=False, bbox_to_anchor=(0.5, 0.0), borderaxespad=0.3,
+                     columnspacing=1.2, handlelength=1.8)
+    if labels:
+        leg.set_title("in a cell: g, h, f (top to bottom)" if lay.informed
+                      else "in a cell: g", prop={"size": fs})
+    leg_h = leg.get_window_extent(fig._get_renderer()).height / dpi  # type: ignore[attr-defined]
+    bottom = leg_h + 2.8 * line  # the legend, x tick labels and x label
+    height = ah + top + bottom
+    fig.set_size_inches(width, height)
+    ax = fig.add_axes((left / width, bottom / height, aw / width, ah / height))
     pts = [np.array([trace.start]), np.array([trace.goal])]
     draw_map(ax, g, view="full", points=pts)
-    labels = max(g.width, g.height) <= _LABELS_MAX_SIDE
-    # with labels in the cells, the markers move to the cells' top-left corners
-    off = -0.33 if labels else 0.0
-    ax.plot(trace.start[0] + off, trace.start[1] + off, "o", color="#1a9e3a",
-            ms=5 if labels else 7, zorder=6)
-    ax.plot(trace.goal[0] + off, trace.goal[1] + off, "*", color="#e41a1c",
-            ms=8 if labels else 11, zorder=6)
-    handles = [Patch(color=_CURRENT, label="taken from OPEN"),
-               Patch(color=_OPEN, label="OPEN (dashed: next)"),
-               Patch(color=_CLOSED, label="CLOSED")]
-    fig.legend(handles=handles, loc="lower center", ncol=3, fontsize=7, frameon=False)
-    return fig, ax
+    if labels:
+        assert lay.tx is not None and lay.ty is not None
+        # the markers move into the cells' left margins, clear of labels and arrows
+        ox, oy = -(0.5 + lay.tx) / 2, -0.6 * lay.ty
+        ms_start, ms_goal = 5.0, 8.0
+    else:
+        ox = oy = 0.0
+        ms_start, ms_goal = 7.0, 11.0
+    ax.plot(trace.start[0] + ox, trace.start[1] + oy, "o", color="#1a9e3a", ms=ms_start,
+            zorder=6)
+    ax.plot(trace.goal[0] + ox, trace.goal[1] + oy, "*", color="#e41a1c", ms=ms_goal,
+            zorder=6)
+    return fig, ax, lay
 
 
-def _draw_step(ax: Any, trace: Trace, step: int, width: float) -> list[Any]:
+def _arrow(ax: Any, cell: tuple[int, int], parent: tuple[int, int], lay: _Layout,
+           color: str, lw: float) -> Any:
+    a, b = _arrow_ends(cell, parent, lay)
+    return ax.add_patch(FancyArrowPatch(a, b, arrowstyle="->", mutation_scale=10, lw=lw,
+                                        color=color, shrinkA=0, shrinkB=0, zorder=5))
+
+
+def _draw_step(ax: Any, trace: Trace, step: int, lay: _Layout) -> list[Any]:
     """Add one step's artists to ``ax``; returns them (to remove for the next frame)."""
-    g = trace.grid
     added: list[Any] = []
     if step == 0:
         open_ = trace.initial_open
@@ -99,19 +227,13 @@ def _draw_step(ax: Any, trace: Trace, step: int, width: float) -> list[Any]:
             shown.setdefault(s.node.cell, s.node)
         for e in st.generated:
             if e.parent is not None:
-                added.append(ax.annotate(
-                    "", xy=e.parent, xytext=e.cell, zorder=4,
-                    arrowprops={"arrowstyle": "->", "lw": 0.8, "color": "0.25"}))
+                added.append(_arrow(ax, e.cell, e.parent, lay, _ARROW, 1.1))
         for u in st.updated:
             if u.parent is not None:
-                added.append(ax.annotate(
-                    "", xy=u.parent, xytext=u.cell, zorder=4,
-                    arrowprops={"arrowstyle": "->", "lw": 1.0, "color": "purple"}))
-    if max(g.width, g.height) <= _LABELS_MAX_SIDE:
-        informed = trace.algorithm not in ("bfs", "dfs")
-        size = max(3.5, 0.9 * width * 72.0 / max(g.width, g.height) / 4.6)
+                added.append(_arrow(ax, u.cell, u.parent, lay, _UPDATED, 1.3))
+    if lay.tx is not None:
         for e in shown.values():
-            added.append(_label(ax, e, informed, size))
+            added.append(_label(ax, e, lay))
     if step == len(trace.steps) and trace.complete and trace.path is not None:
         p = np.array(trace.path)
         added.extend(ax.plot(p[:, 0], p[:, 1], color=_PATH, lw=2.0, alpha=0.8, zorder=3.5))
@@ -123,11 +245,11 @@ def _draw_step(ax: Any, trace: Trace, step: int, width: float) -> list[Any]:
                  f"(g {_fmt(n.g)}, h {_fmt(n.h)}, f {_fmt(n.f)})")
         if st.goal_reached:
             title += ": the goal"
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=lay.fontsize * 1.1)
     return added
 
 
-def step_figure(trace: Trace, step: int, *, width: float = 5.0) -> Figure:
+def step_figure(trace: Trace, step: int, *, width: float = 8.0) -> Figure:
     """The figure of ``trace`` after ``step`` expansions (0: the start alone on OPEN).
 
     Parameters
@@ -137,7 +259,7 @@ def step_figure(trace: Trace, step: int, *, width: float = 5.0) -> Figure:
     step : int
         0 .. ``len(trace.steps)``.
     width : float
-        Figure width in inches.
+        Figure width in inches (at 100 dpi: 800 pixels, the docs' width, by default).
 
     Returns
     -------
@@ -145,16 +267,16 @@ def step_figure(trace: Trace, step: int, *, width: float = 5.0) -> Figure:
     """
     if not 0 <= step <= len(trace.steps):
         raise InvalidOption(f"step must be in 0..{len(trace.steps)}, got {step}")
-    fig, ax = _base_figure(trace, width)
-    _draw_step(ax, trace, step, width)
+    fig, ax, lay = _base_figure(trace, width)
+    _draw_step(ax, trace, step, lay)
     return fig
 
 
-def _frames(trace: Trace, width: float = 5.0) -> Iterator[bytes]:
+def _frames(trace: Trace, width: float = 8.0) -> Iterator[bytes]:
     """Every step's picture as PNG bytes, drawn on one figure (the map drawn once)."""
-    fig, ax = _base_figure(trace, width)
+    fig, ax, lay = _base_figure(trace, width)
     for k in range(len(trace.steps) + 1):
-        added = _draw_step(ax, trace, k, width)
+        added = _draw_step(ax, trace, k, lay)
         buf = io.BytesIO()
         fig.savefig(buf, format="png")
         yield buf.getvalue()

@@ -34,6 +34,7 @@ from navlab.viz._layout import (
     UNKNOWN_FREE_COLOR,
     fit_legend,
     fit_titles,
+    font_pt,
     unknown_colors,
     unknown_handles,
 )
@@ -89,7 +90,7 @@ def draw_values(ax: Axes, vi: ValueIterationResult, *, arrows: bool = True,
     gx, gy = vi.mdp.goal
     ax.plot([gx], [gy], marker="*", color=GOAL_COLOR, markersize=12, markeredgecolor="white")
     if title:
-        ax.set_title(title, fontsize=9)
+        ax.set_title(title, fontsize=font_pt(ax, 11))
     return im
 
 
@@ -109,6 +110,12 @@ def _marker_handles(start: bool) -> list[Artist]:
     return out
 
 
+def _colorbar(fig: Figure, im: Any, ax: Axes) -> None:
+    cb = fig.colorbar(im, ax=ax, shrink=0.8)
+    cb.set_label("expected cost-to-go", fontsize=font_pt(fig))
+    cb.ax.tick_params(labelsize=font_pt(fig))
+
+
 def _height(width: float, v: View, extra: float) -> float:
     aspect = min(max(v.height / v.width, 0.35), 1.6)
     return width * aspect + extra
@@ -124,11 +131,11 @@ def _policy_figure(vi: ValueIterationResult, *, start: tuple[int, int] | None = 
     if likely is not None and len(likely):
         pts.append(likely)
     v = _as_view(m.grid, view, pts)
-    fig = Figure(figsize=(6.4, _height(5.0, v, 0.8)), dpi=110, layout="constrained")
+    fig = Figure(figsize=(6.4, _height(5.0, v, 1.0)), dpi=100, layout="constrained")
     ax = fig.add_subplot()
     im = draw_values(ax, vi, view=v, title=title or (
         f"expected cost to the goal: slip {m.slip:g}, collision cost {m.collision_cost:g}"))
-    fig.colorbar(im, ax=ax, shrink=0.8, label="expected cost-to-go")
+    _colorbar(fig, im, ax)
     handles = _map_handles(m.grid, v)
     handles.append(Line2D([], [], color=_ARROW_COLOR, lw=0, marker=r"$\rightarrow$",
                           markersize=9, label="policy: the move to aim"))
@@ -140,7 +147,7 @@ def _policy_figure(vi: ValueIterationResult, *, start: tuple[int, int] | None = 
         ax.plot([start[0]], [start[1]], "o", color=START_COLOR, markeredgecolor="white")
     handles += _marker_handles(start is not None)
     fit_titles(fig)
-    fit_legend(fig, handles, fontsize=7.5, max_ncols=3)
+    fit_legend(fig, handles, fontsize=font_pt(fig), max_ncols=3)
     return fig
 
 
@@ -164,11 +171,12 @@ def _execution_figure(cmp: Any, *, traces: int = 20, view: str | View = "known")
     for st in cmp.stats:
         pts += [tr for tr in st.traces[:traces] if len(tr)]
     v = _as_view(m.grid, view, pts)
-    fig = Figure(figsize=(11.5, _height(4.6, v, 0.9)), dpi=110, layout="constrained")
+    # 900 pixels wide: the docs show it at 800, its text 12.5 % larger to stay readable
+    fig = Figure(figsize=(9.0, _height(3.6, v, 1.1)), dpi=100, layout="constrained")
     left, right = fig.subplots(1, 2)
     im = draw_values(left, cmp.optimal, view=v, title=(
         f"MDP values and policy (slip {m.slip:g}, collision {m.collision_cost:g})"))
-    fig.colorbar(im, ax=left, shrink=0.8, label="expected cost-to-go")
+    _colorbar(fig, im, left)
     handles = _map_handles(m.grid, v)
     handles.append(Line2D([], [], color=_ARROW_COLOR, lw=0, marker=r"$\rightarrow$",
                           markersize=9, label="policy: the move to aim"))
@@ -177,6 +185,7 @@ def _execution_figure(cmp: Any, *, traces: int = 20, view: str | View = "known")
                   linewidth=2)
         handles.append(Line2D([], [], color=_ASTAR_COLOR, lw=2, label="A* path"))
     draw_map(right, m.grid, show_cost=False, view=v)
+    right.set_ylabel("")  # the left panel's says it
     for name, colour in (("astar-open-loop", _ASTAR_COLOR), ("mdp-policy", _MDP_COLOR)):
         st = by.get(name)
         if st is None:
@@ -192,10 +201,10 @@ def _execution_figure(cmp: Any, *, traces: int = 20, view: str | View = "known")
         ax.plot([sx], [sy], "o", color=START_COLOR, markeredgecolor="white", markersize=8)
         ax.plot([gx], [gy], marker="*", color=GOAL_COLOR, markersize=12,
                 markeredgecolor="white")
-    right.set_title(f"{traces} executions each, same seeded world", fontsize=9)
+    right.set_title(f"{traces} executions each, same seeded world", fontsize=font_pt(fig, 11))
     handles += _marker_handles(True)
     fit_titles(fig, 2)
-    fit_legend(fig, handles, fontsize=7.5, max_ncols=3)
+    fit_legend(fig, handles, fontsize=font_pt(fig), max_ncols=2)
     return fig
 
 

@@ -53,8 +53,11 @@ from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
 from navlab.core.result import PlanResult
 from navlab.viz._layout import (
+    DOCS_WIDTH_PX,
+    MIN_TEXT_PT,
     UNKNOWN_BLOCKED_COLOR,
     fit_legend,
+    font_pt,
     fit_titles,
     unknown_colors,
     unknown_handles,
@@ -82,6 +85,9 @@ START_COLOR = "#1a9e3a"
 GOAL_COLOR = "#e41a1c"
 GRID_LINE_COLOR = "#c8c8c8"
 ROADMAP_COLOR = "#5b7fa6"
+#: Width and opacity of a tree's or roadmap's edges.
+ROADMAP_LW = 0.3
+ROADMAP_ALPHA = 0.25
 #: Sequential colormap for expansion order and the part of it used (early, late).
 EXPANSION_CMAP = "Blues"
 _EXPANSION_RANGE = (0.18, 0.95)
@@ -167,8 +173,8 @@ def _add_expansion_colorbar(fig: Figure, axes: Axes | list[Axes]) -> None:
         _expansion_mappable(), ax=axes, shrink=0.8, aspect=30, pad=0.02, ticks=[0.0, 1.0]
     )
     cbar.ax.set_yticklabels(["first", "last"])
-    cbar.ax.tick_params(labelsize=7)
-    cbar.set_label("expansion order", fontsize=8)
+    cbar.ax.tick_params(labelsize=font_pt(fig))
+    cbar.set_label("expansion order", fontsize=font_pt(fig))
 
 
 def _imshow_kw(grid: GridMap, view: View | None = None) -> dict[str, Any]:
@@ -193,7 +199,14 @@ def _default_title(result: PlanResult) -> str:
     stats = result.stats or {}
     if not result.path_is_cells or "samples" in stats:
         extra = ""
-        if "samples" in stats:
+        if "samples" in stats and "roadmap_nodes" in stats:
+            # a roadmap of samples kept per map (PRM): "samples" counts this call's new
+            # ones (0 when the roadmap was reused), the roadmap holds them all
+            n, new = int(stats["roadmap_nodes"]), int(stats["samples"])
+            extra = f", {n} samples"
+            if new < n:
+                extra += f" (roadmap reused, {new} new)" if new else " (roadmap reused)"
+        elif "samples" in stats:
             extra = f", {stats['samples']} samples"
         elif "roadmap_nodes" in stats:
             extra = f", roadmap {stats['roadmap_nodes']} nodes"
@@ -214,6 +227,11 @@ def _panel_size(grid: GridMap | View, width: float) -> tuple[float, float]:
     aspect = grid.height / grid.width
     aspect = min(max(aspect, 0.35), 2.0)
     return width, width * aspect
+
+
+def _line_in(width_in: float, dpi: float) -> float:
+    """Height in inches of a line of text in a figure ``width_in`` wide (see font_pt)."""
+    return 1.25 * MIN_TEXT_PT * max(1.0, width_in * dpi / DOCS_WIDTH_PX) / 72.0
 
 
 def _default_dpi(grid: GridMap | View) -> float:
@@ -329,7 +347,8 @@ def _legend_handles(grid: GridMap, results: Sequence[PlanResult], view: View, *,
              if show_roadmap and r.roadmap is not None and len(r.roadmap.edges)}
     if kinds - {"trail"}:
         name = " / ".join(sorted({"tree" if k == "trees" else k for k in kinds - {"trail"}}))
-        handles.append(Line2D([], [], color=ROADMAP_COLOR, lw=0.8, alpha=0.7,
+        handles.append(Line2D([], [], color=ROADMAP_COLOR, lw=0.8, alpha=0.6, marker=".",
+                              markersize=5, markeredgewidth=0,
                               label=f"{name} kept by the planner"))
     if "trail" in kinds:
         handles.append(Line2D([], [], color=PATH_COLOR, lw=1.0, ls="dotted",
@@ -386,7 +405,10 @@ def draw_map(ax: Axes, grid: GridMap, *, show_cost: bool = True,
     ax.set_aspect("equal")
     ax.xaxis.set_major_locator(MaxNLocator(nbins=8, integer=True))
     ax.yaxis.set_major_locator(MaxNLocator(nbins=8, integer=True))
-    ax.tick_params(labelsize=7, length=2, pad=1.5)
+    ax.tick_params(labelsize=font_pt(ax), length=2, pad=1.5)
+    # the ticks are cells: x the column, y the row (down), as everywhere in navlab
+    ax.set_xlabel("x (cells)", fontsize=font_pt(ax))
+    ax.set_ylabel("y (cells)", fontsize=font_pt(ax))
     if _is_small(v):
         ax.set_xticks(np.arange(left, right + 0.5, 1.0), minor=True)
         ax.set_yticks(np.arange(top, bottom + 0.5, 1.0), minor=True)
@@ -455,13 +477,20 @@ def draw_result(
     rm = result.roadmap
     if show_roadmap and rm is not None and len(rm.edges):
         trail = rm.kind == "trail"
+        # a tree or roadmap thin and light, so the path over it stays visible (fainter
+        # as the edges pile up: a PRM* roadmap of 500 nodes has some 15000; a visibility
+        # graph's few edges a little stronger)
+        m = len(rm.edges)
+        alpha = ROADMAP_ALPHA * min(2.0, max(0.25, (2000.0 / m) ** 0.5))
+        lw = ROADMAP_LW * (2.0 if m <= 300 else 1.0)
         ax.add_collection(LineCollection(
             list(rm.segments()), colors=PATH_COLOR if trail else ROADMAP_COLOR,
-            linewidths=1.0 if trail else 0.5, alpha=0.8 if trail else 0.45,
+            linewidths=1.0 if trail else lw, alpha=0.8 if trail else alpha,
             linestyles="dotted" if trail else "solid", zorder=2))
-        if not trail and len(rm.nodes) <= 3000:
+        if not trail and len(rm.nodes) <= 5000:
             ax.plot(rm.nodes[:, 0], rm.nodes[:, 1], linestyle="none", marker=".",
-                    markersize=1.5, color=ROADMAP_COLOR, alpha=0.6, zorder=2)
+                    markersize=2.0, markeredgewidth=0, color=ROADMAP_COLOR, alpha=0.8,
+                    zorder=2)
     stall = (result.stats or {}).get("stall_at")
     if stall is not None:
         ax.plot([stall[0]], [stall[1]], linestyle="none", marker="X", markersize=10,
@@ -506,7 +535,7 @@ def draw_result(
     left, right, bottom, top = v.cell_extent
     ax.set_xlim(left, right)
     ax.set_ylim(bottom, top)
-    ax.set_title(_default_title(result) if title is None else title, fontsize=9)
+    ax.set_title(_default_title(result) if title is None else title, fontsize=font_pt(ax, 11))
     return ax
 
 
@@ -578,10 +607,13 @@ def plot_result(
     shaded = show_expanded and result.expansion_order is not None and len(result.expansion_order)
     with_cbar = bool(colorbar and shaded)
     grow = figsize is None
+    dpi = dpi or _default_dpi(v)
     if figsize is None:
         pw, ph = _panel_size(v, 6.0)
-        figsize = (pw + (1.1 if with_cbar else 0.3), ph + 0.6)
-    fig = Figure(figsize=figsize, dpi=dpi or _default_dpi(v), layout="constrained")
+        w = pw + (1.3 if with_cbar else 0.5)
+        # title (two lines), tick labels and axis label
+        figsize = (w, ph + 5.0 * _line_in(w, dpi))
+    fig = Figure(figsize=figsize, dpi=dpi, layout="constrained")
     ax = fig.add_subplot()
     draw_result(ax, grid, result, view=v, **kw)
     if with_cbar:
@@ -594,7 +626,7 @@ def plot_result(
             for h in handles:
                 if h.get_label() == "path" and isinstance(h, Line2D):
                     h.set_color(kw["path_color"])
-        fit_legend(fig, handles, fontsize=7.5, max_ncols=4, grow=grow)
+        fit_legend(fig, handles, fontsize=font_pt(fig), max_ncols=4, grow=grow)
     if path is not None:
         save_figure(fig, path)
     return fig
@@ -664,8 +696,15 @@ def plot_comparison(
     )
     grow = figsize is None
     if figsize is None:
-        pw, ph = _panel_size(v, 4.2 if ncols <= 3 else 3.4)
-        figsize = (ncols * pw + (1.0 if shaded else 0.3), nrows * (ph + 0.45) + 0.5)
+        # panels of about 340 px: three in a row and the colour bar make about 1100 px,
+        # which the docs show at 800 (the fonts grow by the ratio, see _layout.font_pt)
+        pw = 3.4 if ncols <= 3 else 3.0
+        w = ncols * pw + (1.3 if shaded else 0.5)
+        line = _line_in(w, dpi or _default_dpi(v))
+        # a row: its maps (as wide as the slot less the y tick labels), titles (two
+        # lines), tick labels and axis label; the suptitle
+        _, ph = _panel_size(v, pw - 2.5 * line)
+        figsize = (w, nrows * (ph + 4.0 * line) + 1.5 * line)
     fig = Figure(figsize=figsize, dpi=dpi or _default_dpi(v), layout="constrained")
     grid_axes = fig.subplots(nrows, ncols, squeeze=False)
     panels: list[Axes] = []
@@ -687,10 +726,17 @@ def plot_comparison(
         if len(queries) == 1:
             ((s, g),) = queries
             suptitle += f": ({s[0]}, {s[1]}) → ({g[0]}, {g[1]})"
-    fig.suptitle(suptitle, fontsize=11)
+    fig.suptitle(suptitle, fontsize=font_pt(fig, 12))
+    # axis labels (cells) on the lowest panel of each column and the first of each row
+    for i, ax in enumerate(panels):
+        if i + ncols < n:
+            ax.set_xlabel("")
+        if i % ncols:
+            ax.set_ylabel("")
     fit_titles(fig, ncols)
     if legend:
-        fit_legend(fig, _legend_handles(grid, results, v), fontsize=8, max_ncols=6, grow=grow)
+        fit_legend(fig, _legend_handles(grid, results, v), fontsize=font_pt(fig), max_ncols=6,
+                   grow=grow)
     if path is not None:
         save_figure(fig, path)
     return fig

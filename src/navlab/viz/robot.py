@@ -28,7 +28,15 @@ from matplotlib.patches import Circle, Patch
 from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
-from navlab.viz._layout import fit_legend, fit_titles, unknown_colors, unknown_handles
+from navlab.viz._layout import (
+    DOCS_WIDTH_PX,
+    MIN_TEXT_PT,
+    fit_legend,
+    fit_titles,
+    font_pt,
+    unknown_colors,
+    unknown_handles,
+)
 from navlab.viz.plot import (
     FREE_COLOR,
     GOAL_COLOR,
@@ -149,9 +157,9 @@ def _draw(ax: Any, plan: RobotPlan, processed: ProcessedPath | None, title: str 
         ax.invert_yaxis()
     ax.set_aspect("equal")
     unit = "m" if metres else "cells"
-    ax.set_xlabel(f"x ({unit})", fontsize=8)
-    ax.set_ylabel(f"y ({unit})", fontsize=8)
-    ax.tick_params(labelsize=7)
+    ax.set_xlabel(f"x ({unit})", fontsize=font_pt(ax))
+    ax.set_ylabel(f"y ({unit})", fontsize=font_pt(ax))
+    ax.tick_params(labelsize=font_pt(ax))
     if title is None:
         m = processed.metrics if processed is not None else plan.metrics
         if m is None:
@@ -160,7 +168,7 @@ def _draw(ax: Any, plan: RobotPlan, processed: ProcessedPath | None, title: str 
             title = (f"{plan.objective}: {_fmt_m(m.length_m)} long\n"
                      f"clearance min {_fmt_m(m.min_clearance_m)}, "
                      f"mean {_fmt_m(m.mean_clearance_m)}")
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=font_pt(ax, 11))
 
 
 def plot_robot_plans(
@@ -170,8 +178,8 @@ def plot_robot_plans(
     processed: Sequence[ProcessedPath | None] | None = None,
     titles: Sequence[str | None] | None = None,
     suptitle: str | None = None,
-    panel_width: float = 4.6,
-    dpi: float = 110.0,
+    panel_width: float = 4.0,
+    dpi: float = 100.0,
     view: str | View = "known",
 ) -> Figure:
     """One panel per robot plan, side by side (e.g. the shortest and the safest path).
@@ -189,7 +197,7 @@ def plot_robot_plans(
     suptitle : str, optional
         Figure title.
     panel_width : float
-        Inches per panel.
+        Inches per panel (two panels at 100 dpi: 800 pixels, the docs' width).
     dpi : float
     view : {"known", "full", "path"} or View, default "known"
         The part of the map every panel frames (:func:`navlab.viz.view.view_box`, on
@@ -226,8 +234,12 @@ def plot_robot_plans(
         pts += _plan_points(p, proc)
     v = view if isinstance(view, View) else view_box(g, view, points=pts)
     aspect = min(max(v.height / v.width, 0.35), 2.0)
-    fig = Figure(figsize=(panel_width * len(plans), panel_width * aspect + 0.9), dpi=dpi,
-                 layout="constrained")
+    width = panel_width * len(plans)
+    line = 1.3 * MIN_TEXT_PT * max(1.0, width * dpi / DOCS_WIDTH_PX) / 72.0
+    # a panel: the map (less its y tick labels), a title of two lines, tick labels and
+    # the x label; a suptitle of a line or two
+    height = (panel_width - 3 * line) * aspect + 5.5 * line + (2.5 * line if suptitle else 0)
+    fig = Figure(figsize=(width, height), dpi=dpi, layout="constrained")
     axes = fig.subplots(1, len(plans), squeeze=False)[0]
     for ax, plan, proc, head in zip(axes, plans, procs, heads, strict=True):
         _draw(ax, plan, proc, head, v)
@@ -264,9 +276,9 @@ def plot_robot_plans(
                label="goal"),
     ]
     if suptitle:
-        fig.suptitle(suptitle, fontsize=10)
+        fig.suptitle(suptitle, fontsize=font_pt(fig, 11))
     fit_titles(fig, len(plans))
-    fit_legend(fig, handles, fontsize=7.5, max_ncols=3)
+    fit_legend(fig, handles, fontsize=font_pt(fig), max_ncols=3)
     if path is not None:
         save_figure(fig, path)
     return fig

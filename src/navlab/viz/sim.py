@@ -42,7 +42,13 @@ from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
 from navlab.sim.navigator import SimRun
-from navlab.viz._layout import fit_legend, fit_titles, unknown_colors, unknown_handles
+from navlab.viz._layout import (
+    fit_legend,
+    fit_titles,
+    font_pt,
+    unknown_colors,
+    unknown_handles,
+)
 from navlab.viz.plot import FREE_COLOR, GOAL_COLOR, OBSTACLE_COLOR, START_COLOR, save_figure
 from navlab.viz.view import View, view_box
 
@@ -127,9 +133,9 @@ def _draw_world(ax: Any, run: SimRun, *, learned: NDArray[np.bool_] | None = Non
     ax.set_xlim(ext[0], ext[1])
     ax.set_ylim(ext[2], ext[3])
     ax.set_aspect("equal")
-    ax.set_xlabel("x (m)", fontsize=8)
-    ax.set_ylabel("y (m)", fontsize=8)
-    ax.tick_params(labelsize=7)
+    ax.set_xlabel("x (m)", fontsize=font_pt(ax))
+    ax.set_ylabel("y (m)", fontsize=font_pt(ax))
+    ax.tick_params(labelsize=font_pt(ax))
 
 
 def _map_handles(run: SimRun, view: View, learned: NDArray[np.bool_] | None) -> list[Any]:
@@ -162,7 +168,7 @@ def _trajectory_segments(
 
 
 def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | None = None, *,
-             title: str | None = None, width: float = 9.0, dpi: float = 110,
+             title: str | None = None, width: float = 8.0, dpi: float = 100,
              view: str | View = "known") -> Figure:
     """The trajectory (or the trajectories, one colour each) over the scenario's map.
 
@@ -174,7 +180,7 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
         Write the figure there (atomically).
     title : str, optional
     width : float
-        Figure width, inches.
+        Figure width, inches (at the default dpi, 800 pixels: the docs' width).
     dpi : float
     view : {"known", "full", "path"} or View, default "known"
         The part of the map to frame (see the module notes).
@@ -192,9 +198,9 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
     aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
     single = len(items) == 1
     wide = aspect < 0.45
-    # the map's axes fill the width (less the colour bar beside it); titles and labels 0.9 in
+    # the map's axes fill the width (less the colour bar beside it); titles and labels 1.2 in
     axes_w = width - 0.7 - (1.0 if single and not wide else 0.0)
-    fig = Figure(figsize=(width, max(1.6, axes_w * min(aspect, 1.6)) + 0.9
+    fig = Figure(figsize=(width, max(1.6, axes_w * min(aspect, 1.6)) + 1.2
                           + (0.6 if single and wide else 0.0)), dpi=dpi,
                  layout="constrained")
     ax = fig.add_subplot()
@@ -236,8 +242,8 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
                                   pad=0.02)
             else:
                 cb = fig.colorbar(lc, ax=ax, shrink=0.8, pad=0.01)
-            cb.set_label(f"speed (0 to {vmax:.2f} m/s)", fontsize=8)
-            cb.ax.tick_params(labelsize=7)
+            cb.set_label(f"speed (0 to {vmax:.2f} m/s)", fontsize=font_pt(fig))
+            cb.ax.tick_params(labelsize=font_pt(fig))
             cb.set_ticks([0, 1], labels=["0", f"{vmax:.2f}"])
     else:
         for run, col in zip(items, colors, strict=True):
@@ -295,9 +301,9 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
                      f"{r.collisions} collisions")
         else:
             title = f"{first.scenario}: {len(items)} runs"
-    ax.set_title(title, fontsize=9)
+    ax.set_title(title, fontsize=font_pt(fig, 11))
     fit_titles(fig)
-    fit_legend(fig, handles, fontsize=7, max_ncols=3)
+    fit_legend(fig, handles, fontsize=font_pt(fig), max_ncols=3)
     if path is not None:
         save_figure(fig, path)
     return fig
@@ -342,7 +348,7 @@ class _Animation:
         self.view = run_view([run], view)
         xmin, xmax, ymin, ymax = _extent(run, self.view)
         aspect = (ymax - ymin) / max(xmax - xmin, 1e-9)
-        self.fig = Figure(figsize=(width, max(1.6, (width - 0.7) * min(aspect, 1.6)) + 0.7),
+        self.fig = Figure(figsize=(width, max(1.6, (width - 0.7) * min(aspect, 1.6)) + 1.0),
                           dpi=dpi, layout="constrained")
         self.ax = self.fig.add_subplot()
         self.known0 = w.known.occupancy.copy()
@@ -374,7 +380,7 @@ class _Animation:
             Line2D([], [], marker="*", color=GOAL_COLOR, mec="black", ls="none", ms=10,
                    label="goal"),
         ]
-        fit_legend(self.fig, handles, fontsize=7, max_ncols=4)
+        fit_legend(self.fig, handles, fontsize=font_pt(self.fig), max_ncols=3)
 
     def draw(self, k: int) -> None:
         """Draw the frame of trajectory sample ``k`` (frames must come in time order)."""
@@ -430,11 +436,11 @@ class _Animation:
                 mec="black", zorder=8, ls="none")
         ax.set_title(f"{run.scenario}: {run.controller}"
                      + (f" + {run.planner}" if run.planner != "none" else "")
-                     + f"   t = {t:5.1f} s", fontsize=9)
+                     + f"   t = {t:5.1f} s", fontsize=font_pt(self.fig, 11))
 
 
 def animate_run(run: SimRun, path: str | os.PathLike[str], *, fps: float = 10.0,
-                max_frames: int = 150, width: float = 7.0, dpi: float = 80,
+                max_frames: int = 150, width: float = 6.4, dpi: float = 100,
                 view: str | View = "known") -> Path:
     """Write a GIF of the run (see the module notes); at most ``max_frames`` frames.
 
