@@ -278,11 +278,12 @@ def test_planner_plan_refuses_bad_endpoints_like_plan():
 
 
 def _equal_results(a, b):
-    """Every field of two PlanResults equal (the path cell by cell, the time apart)."""
+    """Every field of two PlanResults equal (the path cell by cell, the times apart)."""
     da, db = dict(a.__dict__), dict(b.__dict__)
     pa, pb = da.pop("path"), db.pop("path")
-    da.pop("time_ms")
-    db.pop("time_ms")
+    for key in ("time_ms", "setup_ms", "compiled"):  # (the first call pays one-time work)
+        da.pop(key)
+        db.pop(key)
     assert da == db
     assert pa.tolist() == pb.tolist() and pa.dtype == pb.dtype
     assert not pa.flags.writeable and not pb.flags.writeable

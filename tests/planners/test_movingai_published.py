@@ -35,11 +35,24 @@ def _mismatches(scen_path: Path, algorithm: str, lines=None, **options):
     return len(rows), bad
 
 
+#: The three files of more than 5,000 lines (maze512-1-9: 17,820) are checked on every
+#: third line: their lines come sorted by bucket (path length), so a stride keeps every
+#: bucket, long paths included, at a third of the time (every line of all three took
+#: 4.5 of the suite's 17 CPU minutes). ``navlab bench FILE`` checks every line.
+STRIDE = {"maze512-1-9.map.scen": 3, "orz900d.map.scen": 3, "random512-40-5.map.scen": 3}
+
+
+def _lines(path: Path) -> list[int] | None:
+    stride = STRIDE.get(path.name)
+    return None if stride is None else list(range(0, len(read_scenarios(path)), stride))
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("algorithm", ["astar", "jps"])
 @pytest.mark.parametrize("name", SCEN_FILES)
 def test_reproduces_every_published_optimum(movingai_dir, name, algorithm):
-    n, bad = _mismatches(movingai_dir / name, algorithm)
+    path = movingai_dir / name
+    n, bad = _mismatches(path, algorithm, _lines(path))
     assert n > 0 and not bad, f"{len(bad)} of {n} lines differ, first: {bad[:5]}"
 
 
@@ -47,8 +60,17 @@ def test_reproduces_every_published_optimum(movingai_dir, name, algorithm):
 @pytest.mark.parametrize("name", SCEN_FILES)
 def test_classic_jps_reproduces_every_published_optimum(movingai_dir, name):
     """JPS without jump-point pruning (the default prunes), on every line too."""
-    n, bad = _mismatches(movingai_dir / name, "jps", pruning=False)
+    path = movingai_dir / name
+    n, bad = _mismatches(path, "jps", _lines(path), pruning=False)
     assert n > 0 and not bad, f"{len(bad)} of {n} lines differ, first: {bad[:5]}"
+
+
+def test_the_strided_files_keep_their_longest_bucket(movingai_dir):
+    """A stride of 3 still reaches the last bucket (the longest paths) of each file."""
+    for name in STRIDE:
+        scen = read_scenarios(movingai_dir / name)
+        lines = _lines(movingai_dir / name)
+        assert {scen[i].bucket for i in lines} == {s.bucket for s in scen}
 
 
 @pytest.mark.parametrize("name", ["den312d.map.scen", "Berlin_0_256.map.scen",

@@ -74,6 +74,8 @@ def test_seeded_runs_repeat(name):
     da, db = a.to_dict(), b.to_dict()
     for d in (da, db):       # everything but the wall-clock step times
         del d["compute_ms_median"], d["compute_ms_max"]
+        for key in ("setup_ms", "plan_setup_ms", "control_setup_ms", "compiled"):
+            del d[key]       # (and the one-time work, which only the first run pays)
     assert da == db
     c = simulate(scen, seed=4)
     assert not np.array_equal(a.trajectory, c.trajectory)   # the noise differs

@@ -122,8 +122,10 @@ class PlanResult:
     max_frontier : int
         Peak number of distinct nodes on the frontier.
     time_ms : float
-        Wall time of the search, milliseconds (the map's search graph, built once per
-        map and connectivity, is not included).
+        Wall time of the planner's own work, milliseconds. One-time work is not
+        included: numba compiling its kernels or loading them from the disk cache, a
+        family's first-call set-up, and what is built once per map (the search graph,
+        JPS+'s jump table); that is ``setup_ms``.
     expansion_order : ndarray of int64, shape (k, 2), or None
         Cells in the order they were expanded, when asked for (``record=True``).
     options : dict
@@ -142,6 +144,13 @@ class PlanResult:
         a potential field's ``stall_at``. ``None`` for the grid planners.
     roadmap : Roadmap or None
         The tree or roadmap, kept when ``record=True`` (for pictures).
+    setup_ms : float
+        Wall time of the one-time work this call paid for, milliseconds, measured apart
+        from ``time_ms``: kernels compiled or loaded (the first call of a process, which
+        warms the planner's family up on a tiny map first), tables built for the map.
+        0.0 on a call that found everything ready (:mod:`navlab.planners.timing`).
+    compiled : bool
+        Whether this call compiled numba kernels or loaded them from the disk cache.
     """
 
     algorithm: str
@@ -162,6 +171,8 @@ class PlanResult:
     notes: tuple[str, ...] = ()
     stats: dict[str, Any] | None = None
     roadmap: Roadmap | None = None
+    setup_ms: float = 0.0
+    compiled: bool = False
 
     @classmethod
     def _build(cls, **fields: Any) -> PlanResult:
@@ -224,6 +235,8 @@ class PlanResult:
             "generated": int(self.generated),
             "max_frontier": int(self.max_frontier),
             "time_ms": float(self.time_ms),
+            "setup_ms": float(self.setup_ms),
+            "compiled": bool(self.compiled),
             "optimal": self.optimal,
             "heuristic_admissible": self.heuristic_admissible,
             "options": dict(self.options),

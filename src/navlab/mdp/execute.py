@@ -36,7 +36,7 @@ from navlab.mdp.value_iteration import ValueIterationResult, value_iteration
 from navlab.planners.api import plan
 
 __all__ = ["ExecutionComparison", "ExecutionStats", "compare_execution", "execute_open_loop",
-           "execute_policy"]
+           "execute_policy", "warm_up"]
 
 
 @dataclass(frozen=True)
@@ -182,3 +182,20 @@ def compare_execution(grid: GridMap, start: tuple[int, int], goal: tuple[int, in
                                 seed=seed, keep=keep, name="mdp-policy"))
     return ExecutionComparison(mdp=mdp, start=(int(start[0]), int(start[1])), astar=a,
                                shortest=shortest, optimal=opt, stats=stats)
+
+
+def warm_up() -> float:
+    """Load (or compile) the MDP's kernels once per process, as one-time work.
+
+    :func:`compare_execution` on a tiny map (value iteration, the seeded Monte Carlo,
+    the policy's exact values): what ``navlab policy`` runs. Returns the seconds taken
+    (0.0 when warm).
+    """
+    from navlab.planners.timing import ensure
+
+    def warm() -> None:
+        grid = GridMap.from_occupancy(np.zeros((2, 3), dtype=bool))
+        compare_execution(grid, (0, 0), (2, 1), slip=0.2, collision_cost=1.0, episodes=4,
+                          keep=1)
+
+    return ensure("mdp-execute", warm)

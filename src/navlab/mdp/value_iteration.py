@@ -28,6 +28,7 @@ from navlab.core.errors import InvalidOption
 from navlab.mdp import _kernels as K
 from navlab.mdp.model import GridMDP
 from navlab.planners.graph.best_first import distance_field
+from navlab.planners.timing import Stopwatch, ensure
 
 __all__ = ["ValueIterationResult", "value_iteration"]
 
@@ -54,7 +55,12 @@ class ValueIterationResult:
         stopped it).
     tolerance : float
     time_ms : float
-        Wall time of the sweeps and the residual checks.
+        Wall time of the sweeps and the residual checks (one-time work left out).
+    setup_ms : float
+        Wall time of the one-time work this call paid for: the kernels compiled or
+        loaded (a warm-up on a tiny map, the first call of a process).
+    compiled : bool
+        Whether this call compiled numba kernels or loaded them from the disk cache.
     """
 
     mdp: GridMDP
@@ -65,6 +71,8 @@ class ValueIterationResult:
     converged: bool
     tolerance: float
     time_ms: float
+    setup_ms: float = 0.0
+    compiled: bool = False
 
     def expected_cost(self, cell: tuple[int, int]) -> float:
         """The value of ``cell``: the expected cost from there to the goal."""
@@ -78,7 +86,7 @@ class ValueIterationResult:
             "iterations": self.iterations,
             "residual": self.residual if math.isfinite(self.residual) else None,
             "tolerance": self.tolerance, "converged": self.converged,
-            "time_ms": self.time_ms,
+            "time_ms": self.time_ms, "setup_ms": self.setup_ms, "compiled": self.compiled,
             "reachable_cells": int(np.isfinite(self.values).sum()),
         }
 
@@ -121,7 +129,9 @@ def value_iteration(mdp: GridMDP, *, tolerance: float = 1e-6, max_iterations: in
         raise InvalidOption(f"tolerance must be a finite number >= 0, got {tolerance!r}")
     if init not in ("distance", "inf"):
         raise InvalidOption(f"init must be 'distance' or 'inf', got {init!r}")
-    t0 = time.perf_counter()
+    watch = Stopwatch()
+    ensure("mdp", _warm)  # the kernels, once per process (one-time work: setup_ms)
+    t0 = time.perf_counter()  # (the time limit is wall time)
     a = mdp._arrays
     m = mdp.moves
     dist = distance_field(mdp.grid, mdp.goal, connectivity=m.connectivity,
@@ -165,4 +175,12 @@ def value_iteration(mdp: GridMDP, *, tolerance: float = 1e-6, max_iterations: in
     policy = mdp.unpad(pol).copy()
     return ValueIterationResult(
         mdp=mdp, values=values, policy=policy, iterations=it, residual=residual,
-        converged=converged, tolerance=tol, time_ms=(time.perf_counter() - t0) * 1e3)
+        converged=converged, tolerance=tol, **watch.fields())
+
+
+def _warm() -> None:
+    """Value iteration on a tiny map, with slip (every kernel of the sweeps)."""
+    from navlab.core.grid import GridMap
+
+    grid = GridMap.from_occupancy(np.zeros((2, 3), dtype=bool))
+    value_iteration(GridMDP(grid, (2, 1), slip=0.2, collision_cost=1.0))

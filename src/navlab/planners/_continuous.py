@@ -25,6 +25,7 @@ from navlab.core.budget import Budget
 from navlab.core.errors import InvalidOption
 from navlab.core.problem import MoveModel, Problem
 from navlab.core.result import PlanResult, PlanStatus, Roadmap
+from navlab.planners.timing import Stopwatch, ensure, work_clock
 
 if TYPE_CHECKING:  # pragma: no cover
     from navlab.cspace.validity import ValidityChecker
@@ -38,6 +39,7 @@ __all__ = [
     "checker_for",
     "moves_note",
     "trivial",
+    "warm_on_tiny",
     "waypoint_result",
 ]
 
@@ -136,13 +138,16 @@ class Termination:
     """When an anytime planner stops: ``iterations``, the budget's time or its cancel flag.
 
     The budget's ``max_expansions`` also bounds the iterations (an iteration is one
-    sample drawn), so one budget serves every planner.
+    sample drawn), so one budget serves every planner. :meth:`elapsed_ms` (the
+    sampling planners' ``time_to_first_ms`` and ``cost_history``) leaves one-time work
+    out, as ``time_ms`` does; the time limit is wall time.
     """
 
-    __slots__ = ("cancel", "deadline", "iterations", "t0")
+    __slots__ = ("cancel", "deadline", "iterations", "t0", "w0")
 
     def __init__(self, iterations: int, budget: Budget | None):
         self.t0 = time.perf_counter()
+        self.w0 = work_clock()
         self.iterations = iterations
         self.deadline = math.inf
         self.cancel = None
@@ -164,8 +169,8 @@ class Termination:
         return None
 
     def elapsed_ms(self) -> float:
-        """Milliseconds since the planner started."""
-        return (time.perf_counter() - self.t0) * 1e3
+        """Milliseconds of work since the planner started (one-time work left out)."""
+        return (work_clock() - self.w0) * 1e3
 
 
 def waypoint_result(
@@ -175,7 +180,7 @@ def waypoint_result(
     status: PlanStatus,
     points: ArrayLike | None,
     *,
-    t0: float,
+    t0: Stopwatch,
     options: dict[str, Any],
     optimal: bool = False,
     notes: tuple[str, ...] = (),
@@ -191,8 +196,10 @@ def waypoint_result(
 
     ``cost`` defaults to the checker's path cost (length, or the line integral of the
     cell costs); ``length`` is the Euclidean length. The path is empty unless found.
+    ``t0`` is the planner's :class:`~navlab.planners.timing.Stopwatch`, started when it
+    was called: ``time_ms``, ``setup_ms`` and ``compiled`` are read off it here.
     """
-    time_ms = (time.perf_counter() - t0) * 1e3
+    times = t0.fields()
     kw: dict[str, Any] = {"path": _NO_POINTS}
     if status is PlanStatus.FOUND and points is not None:
         path = np.array(points, dtype=np.float64).reshape(-1, 2)
@@ -205,12 +212,12 @@ def waypoint_result(
     return PlanResult._build(
         algorithm=algorithm, status=status, start=problem.start, goal=problem.goal,
         expanded=int(expanded), generated=int(generated), max_frontier=int(max_frontier),
-        time_ms=time_ms, options=options, optimal=optimal, notes=notes,
-        stats=stats, roadmap=roadmap, expansion_order=expansion_order, **kw,
+        options=options, optimal=optimal, notes=notes, stats=stats, roadmap=roadmap,
+        expansion_order=expansion_order, **times, **kw,
     )
 
 
-def trivial(algorithm: str, problem: Problem, t0: float, options: dict[str, Any],
+def trivial(algorithm: str, problem: Problem, t0: Stopwatch, options: dict[str, Any],
             notes: tuple[str, ...] = (), stats: dict[str, Any] | None = None
             ) -> PlanResult | None:
     """The answer when start equals goal (a one-point path of cost 0), else ``None``."""
@@ -218,3 +225,21 @@ def trivial(algorithm: str, problem: Problem, t0: float, options: dict[str, Any]
         return None
     return waypoint_result(algorithm, problem, None, PlanStatus.FOUND, [problem.start],
                            t0=t0, options=options, notes=notes, stats=stats, cost=0.0)
+
+
+def warm_on_tiny(name: str, planner: Any, **options: Any) -> float:
+    """Warm kernel set ``name`` up once per process: ``planner`` on a tiny free map.
+
+    :func:`navlab.planners.timing.ensure` with a 3x4 map from its corner ``(0, 0)`` to
+    ``(3, 2)``: the validity checker (and scipy, which it imports) and the planner's
+    kernels are loaded before the caller's first query, as one-time work. Returns the
+    seconds it took (0.0 when warm already).
+    """
+
+    def warm() -> None:
+        from navlab.core.grid import GridMap
+
+        tiny = GridMap.from_occupancy(np.zeros((3, 4), dtype=bool))
+        planner(Problem(tiny, (0, 0), (3, 2)), **options)
+
+    return ensure(name, warm)

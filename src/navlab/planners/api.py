@@ -12,9 +12,9 @@ from navlab.core.grid import GridMap
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult
 from navlab.planners import registry
-from navlab.planners.options import MOVE_OPTIONS, planner_options, split_options
+from navlab.planners.options import split_options
 
-__all__ = ["MOVE_OPTIONS", "compare", "plan", "plan_unbound", "planner_options"]
+__all__ = ["compare", "plan", "plan_unbound"]
 
 def plan(
     grid: GridMap,

@@ -25,6 +25,7 @@ import math
 from collections.abc import Sequence
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, field
+from functools import partial
 from typing import Any
 
 import numpy as np
@@ -39,6 +40,7 @@ from navlab.planners import registry
 from navlab.planners.graph import _batch
 from navlab.planners.graph.space import Workspace
 from navlab.planners.options import split_options
+from navlab.planners.timing import Stopwatch, ensure
 
 _new = object.__new__
 _setattr = object.__setattr__
@@ -283,6 +285,40 @@ def _entry_point(dispatcher: Any, args: tuple[Any, ...]) -> Any:
         return dispatcher
 
 
+#: A planner of each engine kind (see :func:`_engine_for`), for the warm-ups.
+_KIND_PLANNER = {"heap": "astar", "bucket": "dijkstra", "jps": "jps"}
+
+
+def _warm_engine(kind: str, batch: bool = False) -> None:
+    """Run an engine of ``kind`` on a tiny map: its one-query entry (and batch driver).
+
+    A :class:`Planner`'s first query sets the engine up; the second is the engine's
+    first, which loads (or compiles) the entry.
+    """
+    tiny = GridMap.from_occupancy(np.zeros((2, 3), dtype=bool))
+    p = Planner(tiny, _KIND_PLANNER[kind])
+    p.plan((0, 0), (2, 1))
+    p.plan((0, 0), (2, 1))
+    if batch:
+        p.plan_many([(0, 0)], [(2, 1)], paths=True)
+        p.plan_many([(0, 0)], [(2, 1)])
+
+
+def warm_up(batch: bool = True) -> float:
+    """Load (or compile) every compiled driver of :class:`Planner`, as one-time work.
+
+    The one-query entries of the best-first family (heap and bucket queues) and of JPS,
+    and with ``batch`` the batch drivers of :meth:`Planner.plan_many`. Once per process;
+    returns the seconds taken (0.0 when warm).
+    """
+    took = 0.0
+    for kind in _KIND_PLANNER:
+        took += ensure("engine-" + kind, partial(_warm_engine, kind))
+        if batch:
+            took += ensure("batch-" + kind, partial(_warm_engine, kind, batch=True))
+    return took
+
+
 def _engine_for(spec: registry.PlannerSpec, problem: Problem, taken: dict[str, Any],
                 first: PlanResult) -> _Engine | None:
     """The compiled driver for this planner, or None where there is none."""
@@ -291,6 +327,8 @@ def _engine_for(spec: registry.PlannerSpec, problem: Problem, taken: dict[str, A
 
     meta = {"options": dict(first.options), "heuristic_admissible": first.heuristic_admissible,
             "optimal": first.optimal, "notes": first.notes}
+    if spec.family != "graph":  # (no engine: and no search graph to build for it)
+        return None
     graph = grid_graph(problem.grid, problem.moves)
     if spec.func is jps.jps:
         jm = jps.jps_map(graph)
@@ -363,12 +401,25 @@ class Planner:
         return result
 
     def _prepare(self, problem: Problem) -> PlanResult:
-        """Answer a first query the planner's own way; set up the compiled driver from it."""
+        """Answer a first query the planner's own way; set up the compiled driver from it.
+
+        The driver's tables are this first answer's ``setup_ms`` too. Its one-query
+        entry is loaded (or compiled) by the next query, the driver's first, which
+        reports that as its ``setup_ms`` (:meth:`_first_answer`): a one-off query (the
+        command line's) never pays for it. (With an empty cache, compiling the entry
+        takes several times as long as the planner's own kernel.)
+        """
+        watch = Stopwatch()
         result = self._generic(problem, None, False)
         self._checked = True
-        self._engine = _engine_for(self.spec, problem, self._taken, result)
-        if self._engine is not None:
-            self._engine.meta["notes"] = result.notes
+        eng = self._engine = _engine_for(self.spec, problem, self._taken, result)
+        if eng is not None:
+            eng.meta["notes"] = result.notes
+        setup = watch.setup_ms()
+        if setup > result.setup_ms:
+            _setattr(result, "setup_ms", setup)
+        if not result.compiled and watch.compiled():
+            _setattr(result, "compiled", True)
         return result
 
     def plan(self, start: Sequence[int], goal: Sequence[int], *,
@@ -392,6 +443,8 @@ class Planner:
             else:
                 if (type(sx) is int and type(sy) is int and type(gx) is int
                         and type(gy) is int):
+                    if eng._one is eng._dispatcher:  # its first query (or no entry point)
+                        return self._first_answer(eng, sx, sy, gx, gy)
                     return self._answer(eng, eng.plan_one(sx, sy, gx, gy), sx, sy, gx, gy)
         if budget is None and (max_expansions is not None or time_limit is not None):
             budget = Budget(max_expansions=max_expansions, time_limit=time_limit)
@@ -404,7 +457,23 @@ class Planner:
                     self._generic(problem, budget, record)
             return self._generic(problem, budget, record)
         (sx, sy), (gx, gy) = problem.start, problem.goal
+        if eng._one is eng._dispatcher:
+            return self._first_answer(eng, sx, sy, gx, gy)
         return self._answer(eng, eng.plan_one(sx, sy, gx, gy), sx, sy, gx, gy)
+
+    def _first_answer(self, eng: _Engine, sx: int, sy: int, gx: int, gy: int) -> PlanResult:
+        """:meth:`_answer` of the driver's first query, which loads (or compiles) its entry.
+
+        The entry times the search inside compiled code, so ``time_ms`` never includes
+        the load; the load is this answer's ``setup_ms`` (``compiled`` true).
+        """
+        watch = Stopwatch()
+        r = self._answer(eng, eng.plan_one(sx, sy, gx, gy), sx, sy, gx, gy)
+        if watch.compiled() or watch.setup_ms():
+            d = r.__dict__
+            d["setup_ms"] = watch.setup_ms()
+            d["compiled"] = watch.compiled()
+        return r
 
     def _answer(self, eng: _Engine, ans: Any, sx: int, sy: int, gx: int, gy: int
                 ) -> PlanResult:

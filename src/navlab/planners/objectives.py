@@ -55,6 +55,7 @@ from navlab.core.errors import GoalInvalid, InvalidOption, StartInvalid
 from navlab.core.grid import GridMap
 from navlab.core.problem import SQRT2, MoveModel
 from navlab.core.result import PlanResult, PlanStatus
+from navlab.core.suggest import unknown_name
 from navlab.cspace.clearance import require_resolution
 from navlab.cspace.costmap import DEFAULT_COST_SCALING_FACTOR, check_cost_parameters
 from navlab.cspace.space import CSpace
@@ -235,10 +236,8 @@ class RobotPlan:
 
 # ------------------------------------------------------------------ planning
 def _check_objective(objective: str) -> str:
-    if objective not in OBJECTIVES:
-        raise InvalidOption(
-            f"unknown objective {objective!r}; choose one of {', '.join(OBJECTIVES)}"
-        )
+    if not isinstance(objective, str) or objective not in OBJECTIVES:
+        raise InvalidOption(unknown_name("objective", objective, OBJECTIVES))
     return objective
 
 

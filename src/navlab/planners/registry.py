@@ -18,6 +18,7 @@ from typing import Any
 from navlab.core.errors import UnknownAlgorithm
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult
+from navlab.core.suggest import unknown_name
 
 __all__ = ["PlannerFunc", "PlannerSpec", "get", "names", "register", "specs"]
 
@@ -160,6 +161,9 @@ def _ordered() -> list[PlannerSpec]:
 def get(name: str) -> PlannerSpec:
     """The spec registered as ``name``; :class:`UnknownAlgorithm` otherwise.
 
+    The error lists the registered names and suggests the closest ones
+    (:func:`navlab.core.suggest.did_you_mean`).
+
     Examples
     --------
     >>> get("astar").options["heuristic"]
@@ -168,14 +172,16 @@ def get(name: str) -> PlannerSpec:
     Traceback (most recent call last):
     ...
     navlab.core.errors.UnknownAlgorithm: unknown algorithm 'a-star'; choose one of bfs, dfs, ...
+    >>> get("dijsktra")
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.UnknownAlgorithm: unknown algorithm 'dijsktra'; ...; did you mean 'dijkstra'?
     """
     _load_builtin()
     try:
         return _REGISTRY[name]
-    except KeyError:
-        raise UnknownAlgorithm(
-            f"unknown algorithm {name!r}; choose one of {', '.join(names())}"
-        ) from None
+    except (KeyError, TypeError):  # TypeError: not even hashable (a list, say)
+        raise UnknownAlgorithm(unknown_name("algorithm", name, names())) from None
 
 
 def names() -> list[str]:

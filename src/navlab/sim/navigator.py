@@ -32,7 +32,6 @@ from __future__ import annotations
 import contextlib
 import math
 import statistics
-import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Any
@@ -43,6 +42,7 @@ from numpy.typing import NDArray
 from navlab.core.errors import InvalidOption
 from navlab.local.base import Controller, Observation, PathCursor
 from navlab.perception.known_map import KnownMap
+from navlab.planners.timing import Stopwatch, one_time
 from navlab.robot.model import Command, State, apply_limits, integrate, motion
 from navlab.robot.scan import Scan
 from navlab.sim.scenario import REPLANNERS, Scenario
@@ -64,7 +64,12 @@ _MAX_STUCK = 3            # stuck events (each followed by a re-plan) before giv
 
 @dataclass(frozen=True)
 class PlanRecord:
-    """One global plan of a run."""
+    """One global plan of a run.
+
+    ``time_ms`` is the planner's own work (the known map's tables included: they are
+    built again whenever the map changes); ``setup_ms`` the one-time work the plan paid
+    for (kernels compiled or loaded, the family's warm-up: :mod:`navlab.planners.timing`).
+    """
 
     t: float
     reason: str
@@ -73,6 +78,7 @@ class PlanRecord:
     time_ms: float
     expanded: int
     note: str = ""
+    setup_ms: float = 0.0
 
 
 class GlobalPlanner:
@@ -108,6 +114,8 @@ class GlobalPlanner:
         self._version = -1
         self._rp: Any = None
         self._rp_goal: tuple[int, int] | None = None
+        #: the one-time work (ms) of the last :meth:`plan`, kept out of its time
+        self.last_setup_ms = 0.0
 
     def space(self, known: KnownMap) -> Any:
         """The C-space of the known map as it is now (rebuilt when it changed)."""
@@ -139,10 +147,17 @@ class GlobalPlanner:
 
     def plan(self, known: KnownMap, start_xy: tuple[float, float],
              goal_xy: tuple[float, float]) -> tuple[bool, NDArray[np.float64], float, int, str]:
-        """``(found, path_xy, time_ms, expanded, note)`` from ``start_xy`` to ``goal_xy``."""
+        """``(found, path_xy, time_ms, expanded, note)`` from ``start_xy`` to ``goal_xy``.
+
+        ``time_ms`` is the planner's own work, the tables of the known map as it is now
+        (its search graph) included: the map changes, so they are built again for
+        every plan. The one-time work it paid for (kernels compiled or loaded, the
+        planner family's warm-up) is :attr:`last_setup_ms`.
+        """
         from navlab.path.simplify import shortcut
         from navlab.planners.objectives import plan_in_space
 
+        self.last_setup_ms = 0.0
         f = known.frame
         space = self.space(known)
         s = self._free_cell_near(space, f.cell_of(*start_xy), start_xy, f, 2 * self.radius + f.res)
@@ -152,10 +167,11 @@ class GlobalPlanner:
         if not (0 <= g[0] < f.width and 0 <= g[1] < f.height) or not space.free[g[1], g[0]]:
             return (False, np.zeros((0, 2)), 0.0, 0,
                     "the goal is inside an obstacle (grown by the robot's radius) of the known map")
-        t0 = time.perf_counter()
+        t0 = Stopwatch()
         if self.replanner != "scratch":
             result = self._incremental(space, s, g)
-            ms = (time.perf_counter() - t0) * 1e3
+            ms = t0.elapsed_ms(tables=True)
+            self.last_setup_ms = t0.kernel_ms()
             if not result.found:
                 note = result.notes[-1] if result.notes else "no path on the known map"
                 return False, np.zeros((0, 2)), ms, int(result.expanded), note
@@ -164,7 +180,8 @@ class GlobalPlanner:
         else:
             rp = plan_in_space(space, s, g, objective=self.objective, algorithm=self.name,
                                **self.options)
-            ms = (time.perf_counter() - t0) * 1e3
+            ms = t0.elapsed_ms(tables=True)
+            self.last_setup_ms = t0.kernel_ms()
             if not rp.found:
                 return (False, np.zeros((0, 2)), ms, int(rp.result.expanded),
                         rp.reason or "no path")
@@ -209,7 +226,12 @@ class GlobalPlanner:
 class SimRun:
     """Everything a run produced: the report's numbers and the record for pictures.
 
-    The JSON fields are :meth:`to_dict`'s.
+    The JSON fields are :meth:`to_dict`'s. ``compute_ms`` (each controller step) and
+    the plans' ``time_ms`` are the work's own time; the one-time work of the run
+    (numba compiling or loading kernels, the controller's warm-up step, the planner
+    family's warm-up) is ``setup_ms`` (``plan_setup_ms`` of it the global plans',
+    ``control_setup_ms`` the controller steps'), and ``compiled`` says whether the run
+    compiled or loaded kernels.
     """
 
     scenario: str
@@ -238,6 +260,9 @@ class SimRun:
     controller_report: dict[str, Any] = field(default_factory=dict)
     world: World | None = None
     holonomic: bool = False
+    setup_ms: float = 0.0
+    control_setup_ms: float = 0.0
+    compiled: bool = False
 
     #: columns of :attr:`trajectory`
     COLUMNS = ("t", "x", "y", "theta", "v", "omega", "vx", "vy", "clearance")
@@ -278,6 +303,10 @@ class SimRun:
             "compute_ms_median": round(self.compute_ms_median, 4),
             "compute_ms_max": round(self.compute_ms_max, 4),
             "plan_ms_total": round(plan_ms, 3),
+            "setup_ms": round(self.setup_ms, 3),
+            "plan_setup_ms": round(sum(p.setup_ms for p in self.plans), 3),
+            "control_setup_ms": round(self.control_setup_ms, 3),
+            "compiled": self.compiled,
             "final_pose": [num(final[1]), num(final[2]), num(final[3])],
             "goal_distance_m": num(math.hypot(final[1] - self.goal[0], final[2] - self.goal[1])),
             "events": self.events,
@@ -329,6 +358,7 @@ class Navigation:
                  progress: Callable[[float, float], None] | None = None) -> None:
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
             raise InvalidOption(f"seed must be an integer, got {seed!r}")
+        watch = Stopwatch()
         self.scen = scen
         self.seed = int(seed)
         self.record = record
@@ -342,14 +372,16 @@ class Navigation:
         ctrl.record = record
         self.state = state = State(scen.start[0], scen.start[1], scen.heading)
         # one untimed step first (on a scan of its own noise), so that the compiled kernels
-        # are loaded or built before the clock runs; then a clean start
-        ctrl.reset(scen.goal, state)
-        warm = scen.sensor.scan(world, state.x, state.y, state.theta, 0.0,
-                                np.random.default_rng(0))
-        ctrl.step(Observation(0.0, state, warm, False, KnownMap(scen.known), scen.goal,
-                              None, 0, scen.sim.dt))
-        ctrl.reset(scen.goal, state)
-        ctrl.pop_events()
+        # are loaded or built before the clock runs; then a clean start. It is one-time
+        # work: the run's setup_ms, not its compute_ms.
+        with one_time(kernels=True):
+            ctrl.reset(scen.goal, state)
+            warm = scen.sensor.scan(world, state.x, state.y, state.theta, 0.0,
+                                    np.random.default_rng(0))
+            ctrl.step(Observation(0.0, state, warm, False, KnownMap(scen.known), scen.goal,
+                                  None, 0, scen.sim.dt))
+            ctrl.reset(scen.goal, state)
+            ctrl.pop_events()
         self.gp = (GlobalPlanner(scen.planner.name, dict(scen.planner.options),
                                  scen.planner.objective, scen.robot.radius + scen.planner.margin,
                                  scen.planner.replanner)
@@ -384,6 +416,11 @@ class Navigation:
         self._best_at = 0.0
         self._next_scan_keep = 0.0
         self._retry_at = 0.0
+        #: one-time work so far, ms (kernels compiled or loaded, the warm-up step): all,
+        #: and the controller steps' share; whether kernels were compiled or loaded
+        self.setup_ms = watch.kernel_ms()
+        self.control_setup_ms = 0.0
+        self.compiled = watch.compiled()
 
     # ------------------------------------------------------------------ helpers
     def _clearance_now(self) -> float:
@@ -414,7 +451,12 @@ class Navigation:
     def step(self) -> bool:
         """Advance one control period (sense, plan, control, move); ``True`` once done."""
         if not self.done:
-            reason = self._period()
+            watch = Stopwatch()  # per step: a caller may step the run from any thread
+            try:
+                reason = self._period()
+            finally:
+                self.setup_ms += watch.kernel_ms()
+                self.compiled = self.compiled or watch.compiled()
             if reason is not None:
                 self.reason, self.done = reason, True
         return self.done
@@ -460,7 +502,8 @@ class Navigation:
             if self._want_replan is not None:
                 why = self._want_replan
                 found, pxy, ms, expanded, note = gp.plan(known, (state.x, state.y), goal)
-                self.plans.append(PlanRecord(t, why, found, pxy, ms, expanded, note))
+                self.plans.append(PlanRecord(t, why, found, pxy, ms, expanded, note,
+                                             gp.last_setup_ms))
                 if why != "initial":
                     self._log("replan", why, found=found)
                 keep_scan = True
@@ -489,9 +532,10 @@ class Navigation:
         else:
             obs = Observation(t, state, scan, contact, known, goal, self.path,
                               self.path_version, dt)
-            t0 = time.perf_counter()
+            t0 = Stopwatch()  # the step's own work: a kernel's first load is left out
             cmd = ctrl.step(obs)
-            self.compute.append((time.perf_counter() - t0) * 1e3)
+            self.compute.append(t0.elapsed_ms(tables=True))
+            self.control_setup_ms += t0.kernel_ms()
             if self.record:
                 self.debug.append(ctrl.last_debug)
             for ev in ctrl.pop_events():
@@ -563,7 +607,8 @@ class Navigation:
             plans=self.plans, scans=self.scans, events=self.events,
             known_changes=self.changes, known_final=self.known.grid, debug=self.debug,
             controller_report=self.ctrl.report(), world=self.world,
-            holonomic=scen.robot.holonomic)
+            holonomic=scen.robot.holonomic, setup_ms=self.setup_ms,
+            control_setup_ms=self.control_setup_ms, compiled=self.compiled)
 
 
 def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every: float = 2.0,

@@ -82,6 +82,7 @@ import yaml
 
 from navlab.core.errors import InvalidOption, MapFormatError, NavlabError
 from navlab.core.grid import GridMap
+from navlab.core.suggest import with_suggestion
 from navlab.robot.model import KINDS, RobotSpec
 from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MODES, MovingDisc, Shape, World, rasterize
@@ -175,8 +176,9 @@ class Scenario:
             s = replace(s, planner=replace(s.planner, name=None if planner == "none" else planner))
         if replanner is not None:
             if replanner not in REPLANNERS:
-                raise InvalidOption(f"--replanner must be one of {', '.join(REPLANNERS)}, "
-                                    f"got {replanner!r}")
+                raise InvalidOption(with_suggestion(
+                    f"--replanner must be one of {', '.join(REPLANNERS)}, got {replanner!r}",
+                    replanner, REPLANNERS))
             s = replace(s, planner=replace(s.planner, replanner=replanner))
         if time_limit is not None:
             s = replace(s, sim=replace(s.sim, time_limit=_num(time_limit, "--time-limit",
@@ -258,7 +260,8 @@ def _mapping(value: Any, keys: Sequence[str]) -> dict[str, Any]:
 class _Unknown(InvalidOption):
     def __init__(self, key: str, keys: Sequence[str]) -> None:
         self.key = key
-        super().__init__(f"unknown key; expected one of {', '.join(keys)}")
+        super().__init__(with_suggestion(f"unknown key; expected one of {', '.join(keys)}",
+                                         key, keys))
 
 
 def _field(doc: _Doc, key: str, fn: Any, *args: Any, **kw: Any) -> Any:
@@ -503,13 +506,14 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
     if not isinstance(opts, dict):
         raise doc.error("planner.options", "must be a mapping of planner options")
     objective = pd.get("objective", "shortest")
-    if objective not in ("shortest", "balanced", "safest"):
-        raise doc.error("planner.objective",
-                        f"must be shortest, balanced or safest, got {objective!r}")
+    objectives = ("shortest", "balanced", "safest")
+    if objective not in objectives:
+        raise doc.error("planner.objective", with_suggestion(
+            f"must be shortest, balanced or safest, got {objective!r}", objective, objectives))
     replanner = pd.get("replanner", "scratch")
     if replanner not in REPLANNERS:
-        raise doc.error("planner.replanner",
-                        f"must be one of {', '.join(REPLANNERS)}, got {replanner!r}")
+        raise doc.error("planner.replanner", with_suggestion(
+            f"must be one of {', '.join(REPLANNERS)}, got {replanner!r}", replanner, REPLANNERS))
     planner = PlannerConfig(
         name=None if pname in (None, "none") else pname, options=dict(opts),
         objective=objective,
@@ -532,8 +536,9 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
     sm = _field(doc, "sim", _mapping, top.get("sim"),
                 ("dt", "time_limit", "on_collision", "stuck_time", "stuck_distance"))
     if sm.get("on_collision", "stop") not in ("stop", "continue"):
-        raise doc.error("sim.on_collision",
-                        f"must be stop or continue, got {sm.get('on_collision')!r}")
+        raise doc.error("sim.on_collision", with_suggestion(
+            f"must be stop or continue, got {sm.get('on_collision')!r}",
+            sm.get("on_collision"), ("stop", "continue")))
     sim = SimConfig(
         dt=_field(doc, "sim.dt", _num, sm.get("dt", 0.1), "", lo=0, strict=True, hi=1.0),
         time_limit=_field(doc, "sim.time_limit", _num, sm.get("time_limit", 60.0), "",
@@ -608,8 +613,11 @@ def load_scenario(source: str | Path) -> Scenario:
         return parse_scenario(p.read_text(encoding="utf-8"), f"builtin:{name}", base=p.parent)
     p = Path(text_source)
     if not p.exists():
-        raise InvalidOption(f"{text_source}: no such scenario file or built-in scenario; "
-                            f"built-in: {', '.join(builtin_names())}")
+        message = (f"{text_source}: no such scenario file or built-in scenario; "
+                   f"built-in: {', '.join(builtin_names())}")
+        if "/" not in name and "\\" not in name:  # a name, not a file's path
+            message = with_suggestion(message, name, builtin_names())
+        raise InvalidOption(message)
     try:
         text = p.read_text(encoding="utf-8")
     except (OSError, UnicodeDecodeError) as e:

@@ -33,7 +33,6 @@ any-angle path.
 
 from __future__ import annotations
 
-import time
 from typing import Any
 
 import numpy as np
@@ -46,6 +45,7 @@ from navlab.geometry.raycast import segment_cost_nb, segment_hit_nb
 from navlab.planners._continuous import moves_note, waypoint_result
 from navlab.planners.graph._core import EXHAUSTED, FOUND, GROW, PAUSED, heap_pop, heap_push
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["lazy_theta_star", "theta_star"]
 
@@ -176,13 +176,15 @@ def _theta(blocked: Any, cost: Any, has_cost: bool, goal: int, lazy: bool,
 
 def _search(problem: Problem, *, lazy: bool, algorithm: str, budget: Budget | None,
             record: bool) -> PlanResult:
-    from navlab.cspace.validity import ValidityChecker
     from navlab.planners.graph._common import ensure_compiled
 
-    # load (or compile) the kernels before the clock starts, as the graph planners do
+    t0 = Stopwatch()
+    # load (or compile) the kernels and the validity checker (scipy) once per process,
+    # as one-time work (setup_ms), as the graph planners do
     ensure_compiled(algorithm, lambda p: _search(p, lazy=lazy, algorithm=algorithm,
                                                  budget=None, record=False))
-    t0 = time.perf_counter()
+    from navlab.cspace.validity import ValidityChecker
+
     checker = ValidityChecker(problem.grid)
     blocked = checker.blocked
     cost = checker.cost

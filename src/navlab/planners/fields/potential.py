@@ -20,7 +20,6 @@
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import numpy as np
@@ -34,9 +33,11 @@ from navlab.planners._continuous import (
     checker_for,
     moves_note,
     trivial,
+    warm_on_tiny,
     waypoint_result,
 )
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["navigation_function", "potential_field"]
 
@@ -59,7 +60,8 @@ def potential_field(problem: Problem, *, budget: Budget | None = None, record: b
     from navlab.cspace.potential import GridClearance, PotentialField, descend
 
     algorithm = "potential-field"
-    t0 = time.perf_counter()
+    t0 = Stopwatch()
+    warm_on_tiny("potential-field", potential_field)  # once per process: one-time work
     checker = checker_for(problem)
     gains = {k: check_number(k, v) for k, v in
              (("zeta", zeta), ("d_star", d_star), ("eta", eta), ("rho0", rho0),
@@ -129,7 +131,8 @@ def navigation_function(problem: Problem, *, budget: Budget | None = None,
     """
     from navlab.planners.graph.best_first import distance_field
 
-    t0 = time.perf_counter()
+    t0 = Stopwatch()
+    warm_on_tiny("navigation-function", navigation_function)  # one-time work, once
     m = problem.moves
     counts: dict[str, int] = {}
     field = distance_field(problem.grid, problem.goal, connectivity=m.connectivity,
@@ -151,8 +154,7 @@ def navigation_function(problem: Problem, *, budget: Budget | None = None,
                                   options={}, optimal=True,
                                   expansion_order=order)
     if not math.isfinite(field[sy, sx]):
-        return PlanResult._build(status=PlanStatus.NO_PATH,
-                                 time_ms=(time.perf_counter() - t0) * 1e3, **common)
+        return PlanResult._build(status=PlanStatus.NO_PATH, **t0.fields(), **common)
     occ = problem.grid.occupancy
     cost = problem.grid.cost
     h, w = occ.shape
@@ -182,8 +184,7 @@ def navigation_function(problem: Problem, *, budget: Budget | None = None,
     p = np.array(path, dtype=np.int64)
     p.setflags(write=False)
     return PlanResult._build(status=PlanStatus.FOUND, path=p, cost=float(field[sy, sx]),
-                             length=length, time_ms=(time.perf_counter() - t0) * 1e3,
-                             **common)
+                             length=length, **t0.fields(), **common)
 
 
 register(PlannerSpec(

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import time
 from collections.abc import Callable
 from typing import Any
 
@@ -14,27 +13,29 @@ from navlab.core.problem import Problem
 from navlab.core.result import PlanResult, PlanStatus
 from navlab.planners.graph import _core
 from navlab.planners.graph.space import GridGraph
+from navlab.planners.timing import Stopwatch, ensure
 
 __all__ = ["SearchRun", "drive", "ensure_compiled", "trace", "trivial_result"]
 
-_COMPILED: set[str] = set()
 _UNBOUNDED = Budget()
 _NO_ORDER = np.empty(1, dtype=np.int32)  # the kernels write to it only when recording
 _UNBOUNDED_STOP = 1 << 62
 
 
-def ensure_compiled(kernel: str, planner: Callable[[Problem], object]) -> None:
+def ensure_compiled(kernel: str, planner: Callable[[Problem], object]) -> float:
     """Compile (or load from numba's cache) a kernel before anything is timed.
 
-    Runs ``planner`` once on a tiny map, once per kernel and process.
+    Runs ``planner`` once on a tiny map, once per kernel and process, as one-time work
+    (:func:`navlab.planners.timing.ensure`: the caller's ``setup_ms``, not its
+    ``time_ms``). Returns the seconds it took (0.0 when the kernel was warm).
     """
-    if kernel in _COMPILED:
-        return
-    _COMPILED.add(kernel)
-    from navlab.core.grid import GridMap
+    def warm() -> None:
+        from navlab.core.grid import GridMap
 
-    tiny = GridMap.from_occupancy(np.zeros((2, 3), dtype=bool))
-    planner(Problem(tiny, (0, 0), (2, 1)))
+        tiny = GridMap.from_occupancy(np.zeros((2, 3), dtype=bool))
+        planner(Problem(tiny, (0, 0), (2, 1)))
+
+    return ensure(kernel, warm)
 
 
 def drive(
@@ -79,6 +80,7 @@ class SearchRun:
         budget: Budget | None,
         record: bool,
         order_len: int,
+        watch: Stopwatch | None = None,
     ):
         self.algorithm = algorithm
         self.problem = problem
@@ -86,7 +88,8 @@ class SearchRun:
         self.record = record
         self.order = np.empty(order_len, dtype=np.int32) if record else _NO_ORDER
         self.clock = (budget or _UNBOUNDED).start()
-        self.t0 = time.perf_counter()
+        #: the query's times (started by the planner before its warm-up, if it has one)
+        self.watch = watch if watch is not None else Stopwatch()
 
     def result(
         self,
@@ -110,7 +113,7 @@ class SearchRun:
         The path is ``path_idx`` (padded indices, root first) or, given ``parent``,
         the parent chain back from ``goal`` (jump points when ``segments``).
         """
-        time_ms = (time.perf_counter() - self.t0) * 1e3
+        times = self.watch.fields()
         kwargs: dict[str, Any] = {}
         g = self.graph
         summary = None
@@ -138,12 +141,12 @@ class SearchRun:
             expanded=int(expanded),
             generated=int(generated),
             max_frontier=int(max_frontier),
-            time_ms=time_ms,
             expansion_order=order,
             options=options,
             heuristic_admissible=heuristic_admissible,
             optimal=optimal,
             notes=notes,
+            **times,
             **kwargs,
         )
 
@@ -159,8 +162,13 @@ def trace(parent: NDArray[np.int32], node: int, g: float, expanded: int) -> NDAr
     return scratch[:n][::-1].copy()
 
 
-def trivial_result(algorithm: str, problem: Problem, graph: GridGraph, **meta: Any) -> PlanResult:
-    """The answer when start equals goal: a one-cell path of cost 0."""
+def trivial_result(algorithm: str, problem: Problem, graph: GridGraph, *,
+                   watch: Stopwatch | None = None, **meta: Any) -> PlanResult:
+    """The answer when start equals goal: a one-cell path of cost 0.
+
+    ``time_ms`` is 0; ``setup_ms`` and ``compiled`` are ``watch``'s (the planner's
+    warm-up, if this was its first call).
+    """
     path = np.array([problem.start], dtype=np.int64)
     path.setflags(write=False)
     return PlanResult(
@@ -176,5 +184,7 @@ def trivial_result(algorithm: str, problem: Problem, graph: GridGraph, **meta: A
         max_frontier=0,
         time_ms=0.0,
         expansion_order=np.zeros((0, 2), dtype=np.int64) if meta.pop("record", False) else None,
+        setup_ms=watch.setup_ms() if watch is not None else 0.0,
+        compiled=watch.compiled() if watch is not None else False,
         **meta,
     )

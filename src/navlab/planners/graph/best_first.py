@@ -20,7 +20,6 @@ without ``g``), and it is literally how they run here: one compiled kernel,
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -48,6 +47,7 @@ from navlab.planners.graph.heuristics import (
 )
 from navlab.planners.graph.space import GridGraph, grid_graph
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["astar", "best_first_search", "dijkstra", "distance_field", "greedy", "search_params"]
 
@@ -146,6 +146,7 @@ def best_first_search(
     -------
     PlanResult
     """
+    watch = Stopwatch()
     heuristic = resolve_heuristic(heuristic, problem.moves)
     ensure_compiled("best_first", lambda p: best_first_search(p, wg=1.0, wh=1.0))
     graph = grid_graph(problem.grid, problem.moves)
@@ -159,10 +160,10 @@ def best_first_search(
         "notes": notes,
     }
     if problem.start == problem.goal:
-        return trivial_result(algorithm, problem, graph, record=record, **meta)
+        return trivial_result(algorithm, problem, graph, record=record, watch=watch, **meta)
     s, t = graph.index(problem.start), graph.index(problem.goal)
     hkind, diag_k, lex, tie_eps = st.hkind, st.diag_k, st.lex, st.tie_eps
-    run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
+    run = SearchRun(algorithm, problem, graph, budget, record, graph.n, watch)
     if st.buckets:
         return _bucket_search(problem, graph, run, st, s, t, wg, wh, record, meta)
     with graph.workspaces(1) as (ws,):
@@ -199,7 +200,6 @@ def _bucket_search(
     ensure_compiled("bucket_first", lambda p: best_first_search(
         Problem(p.grid, p.start, p.goal, MoveModel(connectivity=4)), wg=1.0, wh=1.0,
         heuristic="manhattan", tie_break="lifo"))
-    run.t0 = time.perf_counter()
     hkind, diag_k = st.hkind, st.diag_k
     with graph.workspaces(1) as (ws,):
         gen, ctr = ws.begin(s)

@@ -36,6 +36,7 @@ from navlab.planners.graph.heuristics import (
 )
 from navlab.planners.graph.space import grid_graph
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["bidirectional_astar"]
 
@@ -61,6 +62,7 @@ def bidirectional_astar(
     >>> round(r.cost, 4), r.path[0].tolist(), r.path[-1].tolist()
     (11.6569, [0, 0], [6, 0])
     """
+    watch = Stopwatch()
     heuristic = resolve_heuristic(heuristic, problem.moves)
     hkind = heuristic_code(heuristic)
     ensure_compiled("bidirectional", bidirectional_astar)
@@ -73,10 +75,11 @@ def bidirectional_astar(
         "notes": notes,
     }
     if problem.start == problem.goal:
-        return trivial_result("bidirectional", problem, graph, record=record, **meta)
+        return trivial_result("bidirectional", problem, graph, record=record, watch=watch,
+                              **meta)
     s, t = graph.index(problem.start), graph.index(problem.goal)
     diag_k = diag_coefficient(problem.moves)
-    run = SearchRun("bidirectional", problem, graph, budget, record, 2 * graph.n)
+    run = SearchRun("bidirectional", problem, graph, budget, record, 2 * graph.n, watch)
     with graph.workspaces(2) as (fw, rv):
         gen_f, ctr_f = fw.begin(s)
         gen_r, ctr_r = rv.begin(t)

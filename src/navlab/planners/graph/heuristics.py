@@ -28,6 +28,7 @@ import math
 
 from navlab.core.errors import InvalidOption
 from navlab.core.problem import SQRT2, MoveModel
+from navlab.core.suggest import unknown_name
 from navlab.planners.graph import _core
 
 __all__ = [
@@ -63,13 +64,19 @@ def resolve_heuristic(name: str, moves: MoveModel) -> str:
 
 
 def heuristic_code(name: str) -> int:
-    """The kernel code of a heuristic name; :class:`InvalidOption` for unknown names."""
+    """The kernel code of a heuristic name; :class:`InvalidOption` for unknown names.
+
+    Examples
+    --------
+    >>> heuristic_code("euclidian")
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.InvalidOption: unknown heuristic 'euclidian'; ...; did you mean 'euclidean'?
+    """
     try:
         return HEURISTICS[name]
     except (KeyError, TypeError):  # TypeError: not even hashable (a list, say)
-        raise InvalidOption(
-            f"unknown heuristic {name!r}; choose one of auto, {', '.join(HEURISTICS)}"
-        ) from None
+        raise InvalidOption(unknown_name("heuristic", name, ["auto", *HEURISTICS])) from None
 
 
 def diag_coefficient(moves: MoveModel) -> float:

@@ -16,7 +16,6 @@ filled in.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Mapping
 from typing import Any
 
@@ -37,6 +36,7 @@ from navlab.planners.graph._common import (
 from navlab.planners.graph.heuristics import diag_coefficient
 from navlab.planners.graph.space import GridGraph, grid_graph
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = [
     "JpsMap", "build_compact_table", "build_jump_table", "jps", "jps_map",
@@ -132,6 +132,7 @@ def jps(
     >>> round(r.cost, 6) == round(a.cost, 6), r.expanded < a.expanded
     (True, True)
     """
+    watch = Stopwatch()
     if pruning is not True and pruning is not False:
         raise InvalidOption(f"jps option pruning must be true or false, not {pruning!r}")
     why = jps_requirement(problem)
@@ -144,16 +145,15 @@ def jps(
         "notes": (),
     }
     if problem.start == problem.goal:
-        return trivial_result("jps", problem, graph, record=record, **meta)
-    jm = graph.derived("jps_map", JpsMap)
+        return trivial_result("jps", problem, graph, record=record, watch=watch, **meta)
+    jm = graph.derived("jps_map", JpsMap)  # one-time work, the first query on a map
     wp = jm.wp
     s = (problem.start[1] + 1) * wp + problem.start[0] + 1
     t = (problem.goal[1] + 1) * wp + problem.goal[0] + 1
     if record or (budget is not None and (
             budget.max_expansions is not None or budget.time_limit is not None
             or budget.cancel is not None)):
-        return _jps_driven(problem, graph, jm, s, t, budget, record, pruning, meta)
-    t0 = time.perf_counter()
+        return _jps_driven(problem, graph, jm, s, t, budget, record, pruning, meta, watch)
     with graph.workspaces(1) as (ws,):
         (status, gen, keys, vals, path, cost, length, expanded, generated,
          peak) = _jps.jps_plan(
@@ -165,7 +165,7 @@ def jps(
             ws.keys, ws.vals = keys, vals
             if ws.sec.shape[0] < keys.shape[0]:
                 ws.sec = np.resize(ws.sec, keys.shape[0])
-    time_ms = (time.perf_counter() - t0) * 1e3
+    times = watch.fields()
     found = status == _core.FOUND
     kwargs: dict[str, Any] = {}
     if found:
@@ -174,17 +174,18 @@ def jps(
     return PlanResult._build(
         algorithm="jps", status=PlanStatus.FOUND if found else PlanStatus.NO_PATH,
         start=problem.start, goal=problem.goal, expanded=expanded,
-        generated=generated, max_frontier=peak, time_ms=time_ms,
-        expansion_order=None, **meta, **kwargs,
+        generated=generated, max_frontier=peak, expansion_order=None, **times, **meta,
+        **kwargs,
     )
 
 
 def _jps_driven(
     problem: Problem, graph: GridGraph, jm: JpsMap, s: int, t: int,
     budget: Budget | None, record: bool, pruning: bool, meta: dict[str, Any],
+    watch: Stopwatch | None = None,
 ) -> PlanResult:
     """The query in budgeted chunks (or recording the expansion order)."""
-    run = SearchRun("jps", problem, graph, budget, record, graph.n)
+    run = SearchRun("jps", problem, graph, budget, record, graph.n, watch)
     with graph.workspaces(1) as (ws,):
         while ws.keys.shape[0] < jm.margin + 64:
             ws.grow_heap()

@@ -18,6 +18,7 @@ from numpy.typing import NDArray
 from navlab.core.grid import GridMap
 from navlab.core.problem import MoveModel
 from navlab.planners.graph import _core
+from navlab.planners.timing import one_time
 
 __all__ = ["GridGraph", "Workspace", "grid_graph", "move_masks"]
 
@@ -204,11 +205,13 @@ class GridGraph:
 
         JPS's jump table, a planner's resolved settings. Like the move masks it is
         part of the map's search structure, shared by all queries and never rebuilt:
-        the map is immutable.
+        the map is immutable. The build is one-time work
+        (:func:`navlab.planners.timing.one_time`): it is in the query's ``setup_ms``,
+        not its ``time_ms``.
         """
         value = self._derived.get(key)
         if value is None:
-            with self._lock:
+            with self._lock, one_time():
                 value = self._derived.get(key)
                 if value is None:
                     value = self._derived[key] = build(self)
@@ -275,10 +278,14 @@ class _Borrow:
 
 
 def grid_graph(grid: GridMap, moves: MoveModel) -> GridGraph:
-    """The cached :class:`GridGraph` of ``grid`` under ``moves`` (built on first use)."""
+    """The cached :class:`GridGraph` of ``grid`` under ``moves`` (built on first use).
+
+    The build is one-time work (a query's ``setup_ms``, not its ``time_ms``).
+    """
     key = ("grid_graph", moves)
     g = grid._cache.get(key)
     if g is None:
-        g = GridGraph(grid, moves)
+        with one_time():
+            g = GridGraph(grid, moves)
         grid._cache[key] = g
     return g

@@ -23,6 +23,7 @@ from navlab.planners.graph._common import (
 )
 from navlab.planners.graph.space import grid_graph
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["bfs", "dfs"]
 
@@ -34,6 +35,7 @@ def _bfs_optimal(problem: Problem, options: Mapping[str, Any] = {}) -> bool:
 def _uninformed(
     problem: Problem, algorithm: str, budget: Budget | None, record: bool
 ) -> PlanResult:
+    watch = Stopwatch()
     ensure_compiled(algorithm, lambda p: _uninformed(p, algorithm, None, False))
     graph = grid_graph(problem.grid, problem.moves)
     optimal = algorithm == "bfs" and _bfs_optimal(problem)
@@ -44,9 +46,9 @@ def _uninformed(
         "options": {}, "heuristic_admissible": None, "optimal": optimal, "notes": notes,
     }
     if problem.start == problem.goal:
-        return trivial_result(algorithm, problem, graph, record=record, **meta)
+        return trivial_result(algorithm, problem, graph, record=record, watch=watch, **meta)
     s, t = graph.index(problem.start), graph.index(problem.goal)
-    run = SearchRun(algorithm, problem, graph, budget, record, graph.n)
+    run = SearchRun(algorithm, problem, graph, budget, record, graph.n, watch)
     with graph.workspaces(1) as (ws,):
         gen, ctr = ws.begin(s)
         if algorithm == "bfs":

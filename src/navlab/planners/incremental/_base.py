@@ -10,7 +10,6 @@ re-costs cells, :meth:`Replanner.move_to` moves the robot (the start), and
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -27,6 +26,7 @@ from navlab.planners.graph._common import drive
 from navlab.planners.graph.heuristics import diag_coefficient, heuristic_code, resolve_heuristic
 from navlab.planners.graph.space import move_masks
 from navlab.planners.incremental import _kernels as K
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["LifelongSearch", "Replanner"]
 
@@ -97,6 +97,9 @@ class Replanner:
         self.goal: tuple[int, int] = problem.goal
         self.replans = 0
         self.last: PlanResult | None = None
+        #: the constructor's one-time work (its class's warm-up), reported by the first
+        #: answer: (setup_ms, compiled)
+        self._pending_setup: tuple[float, bool] = (0.0, False)
 
     # ------------------------------------------------------------- cells
     def index(self, cell: Sequence[int]) -> int:
@@ -298,7 +301,7 @@ class Replanner:
             notes.append(f"the goal {self.goal[0]},{self.goal[1]} is blocked")
         return tuple(notes)
 
-    def _result(self, status: PlanStatus, path_idx: NDArray[np.int64] | None, *, t0: float,
+    def _result(self, status: PlanStatus, path_idx: NDArray[np.int64] | None, *, t0: Stopwatch,
                 expanded: int, generated: int, max_frontier: int,
                 order: NDArray[np.int32] | None, notes: tuple[str, ...] = ()) -> PlanResult:
         kwargs: dict[str, Any] = {}
@@ -306,7 +309,12 @@ class Replanner:
             cells, cost, length = _core.path_summary(path_idx, self.wp, self.diag, self.cost, True)
             cells.setflags(write=False)
             kwargs.update(path=cells, cost=float(cost), length=float(length))
-        time_ms = (time.perf_counter() - t0) * 1e3
+        times = t0.fields()
+        setup_ms, compiled = self._pending_setup
+        if setup_ms or compiled:  # the first answer: the constructor's warm-up too
+            times["setup_ms"] += setup_ms
+            times["compiled"] = times["compiled"] or compiled
+            self._pending_setup = (0.0, False)
         exp_order = None
         if order is not None:
             idx = np.asarray(order, dtype=np.int64)
@@ -317,8 +325,8 @@ class Replanner:
         result = PlanResult._build(
             algorithm=self.algorithm, status=status, start=self.start, goal=self.goal,
             expanded=int(expanded), generated=int(generated), max_frontier=int(max_frontier),
-            time_ms=time_ms, expansion_order=exp_order, options={},
-            heuristic_admissible=True, optimal=True, notes=notes, **kwargs,
+            expansion_order=exp_order, options={},
+            heuristic_admissible=True, optimal=True, notes=notes, **times, **kwargs,
         )
         self.last = result
         return result
@@ -418,7 +426,7 @@ class LifelongSearch(Replanner):
         insertions into U; ``max_frontier`` the peak size of U. With a budget the
         search may stop early (a budget status); the next call continues it.
         """
-        t0 = time.perf_counter()
+        t0 = Stopwatch()
         ctr = self.ctr
         ctr[1] = ctr[2] = ctr[4] = ctr[5] = 0
         ctr[3] = ctr[0]

@@ -35,6 +35,7 @@ from navlab.planners.incremental._base import LifelongSearch
 from navlab.planners.incremental._kernels import _h
 from navlab.planners.incremental.warm import warm_up
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["DStarLite", "dstar_lite"]
 
@@ -70,12 +71,14 @@ class DStarLite(LifelongSearch):
 
     def __init__(self, grid: GridMap, start: Sequence[int], goal: Sequence[int],
                  moves: MoveModel | None = None, **move_options: Any):
+        watch = Stopwatch()
         warm_up(type(self))
         super().__init__(grid, start, goal, moves, **move_options)
         self.root = self.index(self.goal)      # s_goal
         self.focus = self.index(self.start)    # s_start
         self.s_last = self.focus               # {29''} s_last = s_start
         self._initialize()                     # {30''}
+        self._pending_setup = (watch.setup_ms(), watch.compiled())
 
     def move_to(self, cell: Sequence[int]) -> None:
         """The robot is at ``cell``; adds ``h(s_last, cell)`` to the key modifier ``k_m``."""

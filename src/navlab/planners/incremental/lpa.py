@@ -29,6 +29,7 @@ from navlab.planners.incremental import _kernels as K
 from navlab.planners.incremental._base import LifelongSearch
 from navlab.planners.incremental.warm import warm_up
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["LPAStar", "lpastar"]
 
@@ -55,11 +56,13 @@ class LPAStar(LifelongSearch):
 
     def __init__(self, grid: GridMap, start: Sequence[int], goal: Sequence[int],
                  moves: MoveModel | None = None, **move_options: Any):
+        watch = Stopwatch()
         warm_up(type(self))
         super().__init__(grid, start, goal, moves, **move_options)
         self.root = self.index(self.start)
         self.focus = self.index(self.goal)
         self._initialize()
+        self._pending_setup = (watch.setup_ms(), watch.compiled())
 
     def move_to(self, cell: Sequence[int]) -> None:
         """The robot is at ``cell``: it becomes the root (rhs 0), the old root an ordinary cell."""

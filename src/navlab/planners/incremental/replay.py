@@ -10,7 +10,6 @@ for the expansions and the time).
 from __future__ import annotations
 
 import math
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -23,6 +22,7 @@ from navlab.core.result import PlanResult
 from navlab.io.changes import ChangeStep
 from navlab.planners.api import plan
 from navlab.planners.incremental import make_replanner
+from navlab.planners.timing import work_clock
 
 __all__ = ["ReplayStep", "replay"]
 
@@ -107,7 +107,7 @@ def replay(grid: GridMap, start: Sequence[int], goal: Sequence[int],
     out = []
 
     def answer(i: int, st: ChangeStep | None) -> None:
-        t0 = time.perf_counter()
+        t0 = work_clock()  # one-time work (a kernel's first load) left out
         if st is not None:
             if st.position is not None:
                 rp.move_to(st.position)
@@ -116,7 +116,7 @@ def replay(grid: GridMap, start: Sequence[int], goal: Sequence[int],
             if st.freed:
                 rp.update(list(st.freed), blocked=False)
         r = rp.replan(record=record)
-        ms = (time.perf_counter() - t0) * 1e3
+        ms = (work_clock() - t0) * 1e3
         a = None
         if astar:
             now = rp.grid()

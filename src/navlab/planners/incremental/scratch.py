@@ -9,7 +9,6 @@ arrays, so no ``GridMap`` is rebuilt between re-plans.
 
 from __future__ import annotations
 
-import time
 from collections.abc import Sequence
 from typing import Any
 
@@ -24,6 +23,7 @@ from navlab.planners.graph._common import drive, trace
 from navlab.planners.graph.space import Workspace
 from navlab.planners.incremental._base import Replanner
 from navlab.planners.incremental.warm import warm_up
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["AStarReplanner"]
 
@@ -48,10 +48,12 @@ class AStarReplanner(Replanner):
 
     def __init__(self, grid: GridMap, start: Sequence[int], goal: Sequence[int],
                  moves: MoveModel | None = None, **move_options: Any):
+        watch = Stopwatch()
         warm_up(type(self))
         super().__init__(grid, start, goal, moves, **move_options)
         self._ws = Workspace(self.n)
         self._has_cost = grid.cost is not None
+        self._pending_setup = (watch.setup_ms(), watch.compiled())
 
     def update(self, cells: Any, *, blocked: Any = None, cost: Any = None) -> int:  # noqa: D102
         if cost is not None:
@@ -62,7 +64,7 @@ class AStarReplanner(Replanner):
 
     def replan(self, *, budget: Budget | None = None, record: bool = False) -> PlanResult:
         """A* from the robot's cell to the goal on the current map, from scratch."""
-        t0 = time.perf_counter()
+        t0 = Stopwatch()
         s, t = self.index(self.start), self.index(self.goal)
         if not (self.free[s] and self.free[t]):
             return self._result(PlanStatus.NO_PATH, None, t0=t0, expanded=0, generated=0,

@@ -27,7 +27,6 @@ from __future__ import annotations
 
 import math
 import threading
-import time
 from typing import Any
 
 import numpy as np
@@ -45,10 +44,12 @@ from navlab.planners._continuous import (
     checker_for,
     moves_note,
     trivial,
+    warm_on_tiny,
     waypoint_result,
 )
 from navlab.planners.registry import PlannerSpec, register
 from navlab.planners.sampling.rrt import rewire_gamma
+from navlab.planners.timing import Stopwatch
 
 __all__ = ["CONNECTIONS", "PRMRoadmap", "prm"]
 
@@ -221,7 +222,8 @@ def prm(problem: Problem, *, budget: Budget | None = None, record: bool = False,
     (True, True)
     """
     algorithm = "prm"
-    t0 = time.perf_counter()
+    t0 = Stopwatch()
+    warm_on_tiny("prm", prm, nodes=30)  # the kernels, once per process (one-time work)
     checker = checker_for(problem)
     notes = moves_note(problem, algorithm)
     seed = check_seed(seed)
@@ -276,7 +278,7 @@ def prm(problem: Problem, *, budget: Budget | None = None, record: bool = False,
         notes += (f"roadmap reused and grown by {grown} vertices to {n_nodes}",)
     else:
         notes += (f"roadmap reused: {n_nodes} vertices, {n_edges} edges",)
-    elapsed = (time.perf_counter() - t0) * 1e3
+    elapsed = t0.elapsed_ms()
     return waypoint_result(
         algorithm, problem, checker, status, None if found is None else found[0], t0=t0,
         options=options, notes=notes, expanded=0 if found is None else found[2],

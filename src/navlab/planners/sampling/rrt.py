@@ -31,7 +31,6 @@ first path) and ``cost_history`` (``[time_ms, iteration, cost]`` at each improve
 from __future__ import annotations
 
 import math
-import time
 from typing import Any
 
 import numpy as np
@@ -49,10 +48,12 @@ from navlab.planners._continuous import (
     check_seed,
     checker_for,
     moves_note,
+    warm_on_tiny,
     waypoint_result,
 )
 from navlab.planners.registry import PlannerSpec, register
 from navlab.planners.sampling.nn import GrowingNeighbors
+from navlab.planners.timing import Stopwatch
 
 _C: dict[str, Any] = {"cache": True, "nogil": True}
 
@@ -283,7 +284,8 @@ def _grow(problem: Problem, algorithm: str, *, star: bool, informed: bool,
           budget: Budget | None, record: bool, seed: Any, iterations: Any, step: Any,
           goal_bias: Any, rewire_factor: Any = 1.1) -> PlanResult:
     """RRT, RRT* and Informed RRT*: one loop."""
-    t0 = time.perf_counter()
+    t0 = Stopwatch()
+    warm_up(star)
     checker, notes, s, t = _common(problem, algorithm)
     opt = _Options(problem, checker, budget, seed, iterations, step, goal_bias,
                    anytime=star)
@@ -378,6 +380,20 @@ def _grow(problem: Problem, algorithm: str, *, star: bool, informed: bool,
     )
 
 
+def warm_up(star: bool = True) -> float:
+    """Load (or compile) the RRT family's kernels once per process, as one-time work.
+
+    ``star=False``: RRT's and RRT-Connect's (segment checks, the nearest-neighbour
+    scan, the validity checker and scipy); ``True`` adds RRT*'s and Informed RRT*'s
+    (the choice of parent and rewiring, the radius scan). Returns the seconds taken
+    (0.0 when warm).
+    """
+    took = warm_on_tiny("rrt", rrt)
+    if star:
+        took += warm_on_tiny("rrt-star", rrt_star, iterations=100)
+    return took
+
+
 def rrt(problem: Problem, *, budget: Budget | None = None, record: bool = False,
         seed: int = 0, iterations: int | None = None, step: Any = "auto",
         goal_bias: float = 0.05) -> PlanResult:
@@ -440,7 +456,8 @@ def rrt_connect(problem: Problem, *, budget: Budget | None = None, record: bool 
     (True, True)
     """
     algorithm = "rrt-connect"
-    t0 = time.perf_counter()
+    t0 = Stopwatch()
+    warm_up(False)
     checker, notes, s, t = _common(problem, algorithm)
     opt = _Options(problem, checker, budget, seed, iterations, step, goal_bias,
                    anytime=False)
