@@ -10,8 +10,10 @@ Everything is computed from the rows of a :class:`~navlab.bench.store.ResultStor
   ``floor(optimal / 4)`` in the MovingAI sets): queries, mean and worst
   suboptimality, median time;
 * **plots**: search time and expansions against path length (the published optimal
-  length), one colour per planner: every query as a faint dot, and the medians per
-  bucket (per length quantile bin when there are more than 30 buckets) as a line.
+  length), one panel per map, at most eight planners a panel (more planners: a row of
+  panels per group, each with its own legend), each planner of a panel in its own
+  colour: every query as a faint dot, and the medians per bucket (per length quantile
+  bin when there are more than 30 buckets) as a line.
 
 :func:`write_report` writes ``report.md``, ``summary.csv``, ``buckets.csv``,
 ``time_vs_length.png`` and ``expanded_vs_length.png`` (each atomically).
@@ -198,12 +200,44 @@ def _binned_medians(x: np.ndarray, y: np.ndarray,
     return bx, by
 
 
+#: At most this many planners share a panel (more get further rows of panels).
+MAX_SERIES = 8
+#: Distinct colours of a panel's series: tab10 without its grey and olive.
+SERIES_COLORS = ("#1f77b4", "#ff7f0e", "#2ca02c", "#d62728", "#9467bd", "#8c564b",
+                 "#e377c2", "#17becf")
+_MAX_COLS = 3
+
+
+def _groups(algos: Sequence[str], size: int = MAX_SERIES) -> list[list[str]]:
+    """``algos`` cut into the fewest groups of at most ``size``, as even as can be.
+
+    >>> [len(g) for g in _groups([str(i) for i in range(10)])]
+    [5, 5]
+    """
+    k = max(1, -(-len(algos) // size))
+    base, extra = divmod(len(algos), k)
+    out, i = [], 0
+    for j in range(k):
+        n = base + (j < extra)
+        out.append(list(algos[i:i + n]))
+        i += n
+    return out
+
+
+def _spread_is_large(values: Iterable[float]) -> bool:
+    v = [x for x in values if x > 0]
+    return bool(v) and max(v) / min(v) >= 20.0
+
+
 def plot_against_length(rows: Sequence[dict[str, Any]], metric: str = "time_ms") -> Figure:
     """A figure of ``metric`` (``time_ms`` or ``expanded``) against path length.
 
-    The x axis is the published optimal length of each query; one colour per
-    planner; faint dots are single queries, lines the median per bucket. The y axis
-    is logarithmic (non-positive values are left out).
+    Small multiples: one panel per map, each with at most :data:`MAX_SERIES` planners
+    (with more planners, one row of panels per group of them, each row with its own
+    legend, below it), every planner of a panel in its own colour. The x axis is the
+    published optimal length of each query (cells); faint dots are single queries,
+    lines the median per bucket. An axis whose values spread over more than a factor
+    of 20 is logarithmic (non-positive values are left out).
 
     Examples
     --------
@@ -213,36 +247,82 @@ def plot_against_length(rows: Sequence[dict[str, Any]], metric: str = "time_ms")
     >>> fig.axes[0].get_ylabel()
     'nodes expanded'
     """
-    from matplotlib import colormaps
     from matplotlib.figure import Figure
+    from matplotlib.lines import Line2D
+
+    from navlab.viz._layout import DOCS_WIDTH_PX, MIN_TEXT_PT
 
     if metric not in _METRICS:
         raise InvalidOption(f"metric must be one of {', '.join(_METRICS)}, got {metric!r}")
     ylabel, title = _METRICS[metric]
-    fig = Figure(figsize=(7.5, 4.8), dpi=110, layout="constrained")
-    ax = fig.add_subplot()
     rank = {n: i for i, n in enumerate(registry.names())}
     algos = sorted({r["algorithm"] for r in rows}, key=lambda a: (rank.get(a, len(rank)), a))
-    cmap = colormaps["tab10"]
-    for i, algo in enumerate(algos):
-        sel = [r for r in rows if r["algorithm"] == algo and r[metric] is not None
-               and r[metric] > 0]
-        if not sel:
-            continue
-        x = np.array([r["optimal"] for r in sel], dtype=float)
-        y = np.array([r[metric] for r in sel], dtype=float)
-        color = cmap(i % 10)
-        alpha = min(0.5, max(0.04, 8.0 / math.sqrt(len(x))))  # fainter as dots pile up
-        ax.scatter(x, y, s=5, alpha=alpha, color=color, linewidths=0, rasterized=True)
-        bx, by = _binned_medians(x, y, np.array([r["bucket"] for r in sel]))
-        ax.plot(bx, by, color=color, linewidth=1.6, marker="o", markersize=2.5, label=algo)
-    ax.set_yscale("log")
-    ax.set_xlabel("path length (published optimum, cells)")
-    ax.set_ylabel(ylabel)
-    ax.set_title(title + " (dots: queries, lines: medians by length)", fontsize=10)
-    ax.grid(True, which="major", alpha=0.3)
-    if algos:
-        ax.legend(fontsize=8, loc="upper left", frameon=False)
+    maps = sorted({str(r.get("map") or "") for r in rows}) or [""]
+    kept = [r for r in rows if r[metric] is not None and r[metric] > 0]
+    groups = _groups(algos) if algos else [[]]
+    ncols = min(len(maps), _MAX_COLS)
+    map_rows = -(-len(maps) // ncols)
+    width = 8.0 if ncols > 1 else 7.0
+    dpi = 100.0
+    fs = MIN_TEXT_PT * max(1.0, width * dpi / DOCS_WIDTH_PX)  # (navlab.viz._layout.font_pt)
+    line = 1.3 * fs / 72.0
+    panel_h = 2.6 if ncols > 1 else 3.6
+    # a block (a group of planners): its rows of panels (title, map, ticks, x label)
+    # and its legend below them
+    legend_rows = [-(-len(g) // 4) for g in groups]
+    block_h = [map_rows * (panel_h + 4.0 * line) + (n + 0.8) * line for n in legend_rows]
+    fig = Figure(figsize=(width, sum(block_h) + 2.0 * line), dpi=dpi, layout="constrained")
+    fig.suptitle(title + " (dots: queries, lines: medians by length)", fontsize=fs * 1.1)
+    subs = [fig] if len(groups) == 1 else list(
+        fig.subfigures(len(groups), 1, height_ratios=block_h))
+    xlog = _spread_is_large(float(r["optimal"]) for r in kept)
+    ylog = _spread_is_large(float(r[metric]) for r in kept)
+    first: Any = None
+    for gi, (sub, group) in enumerate(zip(subs, groups, strict=True)):
+        axes = sub.subplots(map_rows, ncols, squeeze=False)
+        color = {a: SERIES_COLORS[i] for i, a in enumerate(group)}
+        for mi, ax in enumerate(axes.ravel()):
+            if mi >= len(maps):
+                ax.set_visible(False)
+                continue
+            m = maps[mi]
+            if first is None:
+                first = ax
+            else:  # the same scales in every panel, so panels compare at a glance
+                ax.sharex(first)
+                ax.sharey(first)
+            for algo in group:
+                sel = [r for r in kept if r["algorithm"] == algo and str(r.get("map") or "") == m]
+                if not sel:
+                    continue
+                x = np.array([r["optimal"] for r in sel], dtype=float)
+                y = np.array([r[metric] for r in sel], dtype=float)
+                alpha = min(0.5, max(0.04, 8.0 / math.sqrt(len(x))))  # fainter as dots pile up
+                ax.scatter(x, y, s=5, alpha=alpha, color=color[algo], linewidths=0,
+                           rasterized=True)
+                bx, by = _binned_medians(x, y, np.array([r["bucket"] for r in sel]))
+                ax.plot(bx, by, color=color[algo], linewidth=1.6, marker="o", markersize=2.5,
+                        label=algo)
+            if ax is first:
+                if ylog:
+                    ax.set_yscale("log")
+                if xlog:
+                    ax.set_xscale("log")
+            head = Path(m).name if m else ""
+            if len(groups) > 1:
+                head = (head + ": " if head else "") + f"planners {gi + 1} of {len(groups)}"
+            if head:
+                ax.set_title(head, fontsize=fs)
+            ax.set_xlabel("path length (cells)", fontsize=fs)
+            if mi % ncols == 0:
+                ax.set_ylabel(ylabel, fontsize=fs)
+            ax.tick_params(labelsize=fs)
+            ax.grid(True, which="major", alpha=0.3)
+        if group:
+            handles = [Line2D([], [], color=color[a], linewidth=1.6, marker="o",
+                              markersize=4, label=a) for a in group]
+            sub.legend(handles=handles, loc="outside lower center", ncols=min(4, len(group)),
+                       fontsize=fs, frameon=False)
     return fig
 
 

@@ -15,8 +15,13 @@ from typing import Any
 import click
 
 from navlab.cli._options import (
+    Choice,
+    Command,
+    CoordinateCommand,
+    check_output,
     check_plot_path,
     echo,
+    grouped_notes,
     load_map_argument,
     map_dict,
     move_options,
@@ -24,14 +29,17 @@ from navlab.cli._options import (
     print_result,
     status_code,
     view_option,
+    writing,
 )
 from navlab.cli.bench import bench, report
+from navlab.cli.examples import examples
 from navlab.cli.explain import explain
 from navlab.cli.policy import policy
 from navlab.cli.replan import replan
 from navlab.cli.robot import robot_options, robot_requested, run_robot_plan
 from navlab.cli.serve import serve
 from navlab.cli.simulate import simulate
+from navlab.cli.warmup import warmup
 from navlab.core.errors import (
     EXIT_BAD_INPUT,
     EXIT_INTERRUPTED,
@@ -43,10 +51,18 @@ from navlab.core.errors import (
 CONTEXT = {"help_option_names": ["-h", "--help"], "max_content_width": 100}
 
 
-@click.group(context_settings=CONTEXT)
+@click.group(context_settings=CONTEXT, epilog="""\b
+Examples:
+  navlab plan builtin:arena --start 2,6 --goal 36,40
+  navlab compare builtin:study-2 --start 0,7 --goal 9,1
+  navlab simulate u-trap --controller dwa""")
 @click.version_option(package_name="navlab", prog_name="navlab")
 def app() -> None:
     """Plan, compare and simulate mobile-robot paths on grid maps.
+
+    MAP is a map file (MovingAI .map, ROS .yaml, .npz, ...) or a built-in map:
+    builtin:arena, builtin:study-1, builtin:study-2. 'navlab COMMAND -h' shows a
+    command's options.
 
     Exit codes: 0 success (a path was found), 1 no path exists, 2 bad input,
     3 the search stopped at its budget, 4 bench: an optimal planner missed a
@@ -61,6 +77,8 @@ app.add_command(replan)  # navlab replan: src/navlab/cli/replan.py
 app.add_command(policy)  # navlab policy: src/navlab/cli/policy.py
 app.add_command(serve)  # navlab serve: src/navlab/cli/serve.py (the playground)
 app.add_command(explain)  # navlab explain: src/navlab/cli/explain.py (a search step by step)
+app.add_command(examples)  # navlab examples: src/navlab/cli/examples.py (the shipped files)
+app.add_command(warmup)  # navlab warmup: src/navlab/cli/warmup.py (every kernel once)
 
 
 # ---------------------------------------------------------------- shared options
@@ -74,47 +92,53 @@ def map_argument(f: Any) -> Any:
 def query_options(f: Any) -> Any:
     """--start and --goal."""
     f = click.option("--goal", "-g", required=True, metavar="X,Y",
-                     help="Goal cell X,Y (column,row; 0-based from the top-left).")(f)
+                     help="Goal cell: column,row from the top-left, e.g. 36,40.")(f)
     return click.option("--start", "-s", required=True, metavar="X,Y",
-                        help="Start cell X,Y (column,row; 0-based from the top-left).")(f)
+                        help="Start cell: column,row from the top-left, e.g. 2,6.")(f)
+
+
+#: the tie-breaking rules of A* (``--tie-break``)
+TIE_BREAKS = ("auto", "lifo", "depth", "none")
 
 
 def search_options(f: Any) -> Any:
     """The cost model, heuristic, budget and output options shared by plan and compare."""
     for opt in reversed([
         click.option("--heuristic", metavar="NAME", default=None,
-                     help="zero, manhattan, chebyshev, octile, euclidean, or auto "
-                     "(default: manhattan on 4-connected grids, octile on 8-connected)."),
+                     help="zero, manhattan, chebyshev, octile, euclidean or auto."),
         click.option("--weight", type=float, default=None,
                      help="A* heuristic weight w >= 1 (w > 1: weighted A*)."),
-        click.option("--tie-break", type=click.Choice(["auto", "lifo", "depth", "none"]),
-                     default=None, help="A*: among equal f, newest first ('lifo'), larger "
-                     "g first ('depth'), heap order ('none'); auto = lifo."),
+        click.option("--tie-break", type=Choice(TIE_BREAKS), default=None, metavar="RULE",
+                     help="A*, equal f: lifo (newest first), depth, none or auto."),
         *move_options(),
         click.option("--json", "json_out", is_flag=True,
                      help="Print JSON on stdout instead of text."),
         click.option("--plot", type=click.Path(path_type=Path), default=None,
                      metavar="FILE.png", help="Write a picture of the search."),
         view_option(),
-        click.option("--max-expansions", type=int, default=None,
-                     help="Stop after this many expansions (exit 3)."),
-        click.option("--time-limit", type=float, default=None,
-                     help="Stop after this many seconds (exit 3)."),
-        click.option("--unknown", type=click.Choice(["blocked", "free"]), default="blocked",
+        click.option("--max-expansions", type=int, default=None, metavar="N",
+                     help="Stop after N expansions (exit 3)."),
+        click.option("--time-limit", type=float, default=None, metavar="S",
+                     help="Stop after S seconds (exit 3)."),
+        click.option("--unknown", type=Choice(["blocked", "free"]), default="blocked",
                      show_default=True, help="ROS maps: what unknown cells are."),
         click.option("--seed", type=int, default=None, metavar="N",
-                     help="Seed of the sampling planners (prm, rrt, ...): the same seed "
-                     "gives the same result (default 0)."),
+                     help="Seed of the sampling planners (default 0)."),
         click.option("--iterations", type=int, default=None, metavar="N",
-                     help="Sampling planners: samples to draw at most (the anytime ones, "
-                     "rrt-star and informed-rrt-star, run until it or --time-limit; "
-                     "exit 3 when no path was found by then)."),
+                     help="Sampling planners: samples to draw at most."),
         click.option("--option", "-o", "planner_opts", multiple=True, metavar="KEY=VALUE",
-                     help="Any other planner option, e.g. -o connection=knn -o k=15 -o "
-                     "step=4 (see 'navlab planners'); repeatable."),
+                     help="Another planner option, e.g. -o k=15 (see 'navlab planners')."),
     ]):
         f = opt(f)
     return f
+
+
+def check_heuristic(heuristic: str | None) -> None:
+    """An unknown ``--heuristic`` is an error before the map is read."""
+    if heuristic is not None and heuristic != "auto":
+        from navlab.planners.graph.heuristics import heuristic_code
+
+        heuristic_code(heuristic)
 
 
 def _search_options(
@@ -192,7 +216,10 @@ def _budget(max_expansions: int | None, time_limit: float | None) -> Any:
 
 
 # --------------------------------------------------------------------- commands
-@app.command()
+@app.command(cls=CoordinateCommand, epilog="""\b
+Examples:
+  navlab plan builtin:arena --start 2,6 --goal 36,40 -a jps --plot path.png
+  navlab plan builtin:arena --world -s 0.25,0.25 -g 2.75,2.75 --radius 0.15 --simplify""")
 @map_argument
 @query_options
 @click.option("--algorithm", "-a", default="astar", show_default=True, metavar="NAME",
@@ -205,17 +232,12 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
          json_out: bool, plot: Path | None, view: str, max_expansions: int | None,
          time_limit: float | None, unknown: str, seed: int | None, iterations: int | None,
          planner_opts: tuple[str, ...], **robot: Any) -> int:
-    """Plan one path on MAP and print it.
-
-    Exit 0 when a path was found, 1 when none exists (JSON is still printed), 2 on bad
-    input, 3 when the budget ran out first.
-
-    With a robot option (--world, --radius, --objective, post-processing, --export)
-    it plans for a round robot: obstacles inflated by --radius metres, the objective's
-    safety costs, lengths and clearances in metres (see src/navlab/cli/robot.py).
-    """
+    """Plan one path on MAP and print it. Robot options (--world, --radius, ...) plan in metres."""
+    from navlab.planners import registry
     from navlab.planners.api import plan as plan_path
 
+    registry.get(algorithm)
+    check_heuristic(heuristic)
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting,
                            seed, iterations, planner_opts)
     if tie_break is not None:
@@ -224,7 +246,8 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
     if robot_requested(robot):
         return run_robot_plan(map_file, start, goal, algorithm, opts, budget, json_out, plot,
                               unknown, robot, view=view)
-    s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
+    s = parse_cell(start, "--start", world_flag=True)
+    g = parse_cell(goal, "--goal", world_flag=True)
     if plot is not None:
         check_plot_path(plot)
     grid = load_map_argument(map_file, unknown)
@@ -232,7 +255,8 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
     if plot is not None:
         from navlab.viz import plot_result
 
-        plot_result(grid, result, plot, view=view)
+        with writing("--plot", plot):
+            plot_result(grid, result, plot, view=view)
     if json_out:
         d = result.to_dict()
         d["map"] = map_dict(grid, map_file)
@@ -244,7 +268,10 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
     return status_code([result])
 
 
-@app.command()
+@app.command(cls=CoordinateCommand, epilog="""\b
+Examples:
+  navlab compare builtin:arena --start 2,6 --goal 36,40
+  navlab compare builtin:study-2 -s 0,7 -g 9,1 --algorithms astar,jps,rrt --plot cmp.png""")
 @map_argument
 @query_options
 @click.option("--algorithms", default=None, metavar="A,B,...",
@@ -257,11 +284,8 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
             seed: int | None, iterations: int | None, planner_opts: tuple[str, ...]) -> int:
     """Run several planners on one problem: a table, and a picture with --plot.
 
-    Every family in one table (grid, any-angle, sampling, roadmap, field planners).
-    The picture has one panel per planner: obstacles, the expanded cells shaded by
-    expansion order, the tree or roadmap of the sampling and roadmap planners, and
-    the path. Exit 0 when some planner found a path, 1 when no path exists, 2 on bad
-    input.
+    The picture has one panel per planner: the expanded cells, the tree or roadmap,
+    the path. Exit 0 when some planner found a path, 1 when none did, 2 on bad input.
     """
     from navlab.planners import registry
     from navlab.planners.api import compare as compare_all
@@ -272,6 +296,7 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
         names = [a.strip() for a in algorithms.split(",") if a.strip()]
         for n in names:
             registry.get(n)
+    check_heuristic(heuristic)
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting,
                            seed, iterations, planner_opts)
     if tie_break is not None:
@@ -286,7 +311,8 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
     if plot is not None:
         from navlab.viz import plot_comparison
 
-        plot_comparison(grid, results, plot, view=view)
+        with writing("--plot", plot):
+            plot_comparison(grid, results, plot, view=view)
     if json_out:
         echo(json.dumps({
             "map": map_dict(grid, map_file),
@@ -299,15 +325,18 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
 
         title = f"{grid.name or map_file.name} {grid.width}x{grid.height}: {s} -> {g}"
         print_table(comparison_table(results), title=title)
-        for r in results:
-            for note in r.notes:
-                echo(f"note ({r.algorithm}): {note}")
+        # each note once: the same remark about several planners is one line
+        for who, note in grouped_notes((r.algorithm, n) for r in results for n in r.notes):
+            echo(f"note ({', '.join(who)}): {note}")
         if plot is not None:
             echo(f"picture: {plot}")
     return status_code(results)
 
 
-@app.command()
+@app.command(cls=Command, epilog="""\b
+Examples:
+  navlab planners
+  navlab planners --json""")
 @click.option("--json", "json_out", is_flag=True, help="Print JSON on stdout.")
 def planners(json_out: bool) -> int:
     """List the registered planners and what each declares."""
@@ -339,7 +368,10 @@ def planners(json_out: bool) -> int:
     return EXIT_OK
 
 
-@app.command()
+@app.command(cls=Command, epilog="""\b
+Examples:
+  navlab demo
+  navlab demo --out /tmp/navlab-demo""")
 @click.option("--out", "-o", type=click.Path(path_type=Path), default=Path("navlab-demo"),
               show_default=True, help="Folder for the pictures and the report.")
 def demo(out: Path) -> int:
@@ -350,7 +382,9 @@ def demo(out: Path) -> int:
     """
     from navlab.bench.demo import run_demo
 
-    run_demo(out, echo=echo)
+    check_output("--out", out, folder=True)
+    with writing("--out", None):
+        run_demo(out, echo=echo)
     return EXIT_OK
 
 

@@ -8,12 +8,16 @@ exit code).
 from __future__ import annotations
 
 import json
+import sqlite3
 import sys
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from typing import Any
 
 import click
 
+from navlab.cli._options import Command, check_output, writing
 from navlab.core.errors import EXIT_OK, EXIT_VERIFY_FAILED, InvalidOption
 
 __all__ = ["bench", "report"]
@@ -75,7 +79,11 @@ def _json_line(row: dict[str, Any]) -> None:
     sys.stdout.flush()
 
 
-@click.command()
+@click.command(cls=Command, epilog="""\b
+Examples:
+  navlab bench "$(navlab examples --path arena.map.scen)" -a astar,jps --limit 20
+  navlab bench "$(navlab examples --path arena.map.scen)" -a astar,dijkstra --db results.sqlite
+  navlab report results.sqlite --out report""")
 @click.argument("scen_files", nargs=-1, required=True, metavar="SCEN...",
                 type=click.Path(path_type=Path))
 @click.option("--map-dir", type=click.Path(path_type=Path), default=None, metavar="DIR",
@@ -104,8 +112,7 @@ def _json_line(row: dict[str, Any]) -> None:
 @click.option("--chunk", type=int, default=64, show_default=True, metavar="LINES",
               help="Scenario lines per batch sent to a worker.")
 @click.option("--progress/--no-progress", default=None,
-              help="Progress bar on stderr (default: on when stderr is a terminal and "
-              "--json is not given).")
+              help="Progress bar on stderr (default: on a terminal, without --json).")
 def bench(scen_files: tuple[Path, ...], map_dir: Path | None, algorithms: str | None,
           db: Path | None, json_out: bool, workers: int | None, scheduler: str | None,
           processes: int | None, limit: int | None, sample: int | None, seed: int,
@@ -113,14 +120,9 @@ def bench(scen_files: tuple[Path, ...], map_dir: Path | None, algorithms: str | 
           progress: bool | None) -> int:
     """Run every line of MovingAI scenario files (SCEN...) with each planner.
 
-    Each query is checked against the file's published optimal length: a planner
-    that claims optimality (under MovingAI's model: octile moves, no corner cutting)
-    must match it to 1e-4 relative. Results go to --db (SQLite; resumable) and, with
-    --json, to stdout as JSON lines.
-
-    Exit 0 when every claimed optimum matched, 4 when some did not (they are
-    listed), 2 on bad input, 5 when a worker pool or cluster failed (rerun to
-    resume), 130 when interrupted (rerun to resume).
+    A planner that claims optimality must match each published optimum to 1e-4
+    relative. Exit 0 when every claimed optimum matched, 4 when some did not, 2 on
+    bad input, 5 when a worker pool or cluster failed, 130 interrupted (rerun to resume).
     """
     from navlab.bench.runner import make_executor, require_dask, run_bench
     from navlab.bench.store import ResultStore
@@ -128,6 +130,7 @@ def bench(scen_files: tuple[Path, ...], map_dir: Path | None, algorithms: str | 
 
     names = parse_algorithms(algorithms)
     bucket_set = parse_buckets(buckets)
+    check_output("--db", db)
     if sum(x is not None for x in (workers, scheduler, processes)) > 1:
         raise InvalidOption("give at most one of --workers, --scheduler and --processes")
     if workers is not None or scheduler is not None:
@@ -136,7 +139,7 @@ def bench(scen_files: tuple[Path, ...], map_dir: Path | None, algorithms: str | 
     suite = load_suite(scen_files, map_dir=map_dir, buckets=bucket_set, limit=limit,
                        sample=sample, seed=seed)
     show = progress if progress is not None else (sys.stderr.isatty() and not json_out)
-    with ResultStore(db if db is not None else ":memory:") as store, \
+    with _db_errors(db), ResultStore(db if db is not None else ":memory:") as store, \
             make_executor(workers=workers, scheduler=scheduler, processes=processes) as executor:
         bar = _RichProgress() if show else None
         try:
@@ -176,7 +179,21 @@ def bench(scen_files: tuple[Path, ...], map_dir: Path | None, algorithms: str | 
     return EXIT_OK
 
 
-@click.command()
+@contextmanager
+def _db_errors(db: Path | None) -> Iterator[None]:
+    """A database that cannot be written any more (disk full, ...): one line, exit 2."""
+    try:
+        yield
+    except sqlite3.OperationalError as e:
+        raise InvalidOption(f"--db {db if db is not None else ':memory:'}: cannot write: "
+                            f"{e}") from None
+
+
+@click.command(cls=Command, epilog="""\b
+Examples:
+  navlab bench "$(navlab examples --path arena.map.scen)" -a astar,dijkstra --db results.sqlite
+  navlab report results.sqlite
+  navlab report results.sqlite --out report""")
 @click.argument("db", metavar="FILE.sqlite", type=click.Path(path_type=Path))
 @click.option("--out", "-o", type=click.Path(path_type=Path), default=None, metavar="DIR",
               help="Folder for report.md, summary.csv, buckets.csv and the plots "
@@ -191,7 +208,9 @@ def report(db: Path, out: Path | None, run_id: str | None) -> int:
     from navlab.bench.report import write_report
 
     target = out if out is not None else db.with_name(db.stem + "-report")
-    rep = write_report(db, target, run=run_id)
+    check_output("--out", target, folder=True)
+    with writing("--out", None):
+        rep = write_report(db, target, run=run_id)
     _echo(rep.text())
     _echo()
     _echo(f"{rep.rows} results; wrote " + ", ".join(str(p) for p in rep.files))

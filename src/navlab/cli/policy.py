@@ -7,25 +7,34 @@ iteration stopped at ``--max-iterations`` before the tolerance.
 
 from __future__ import annotations
 
+import io
 import json
 import math
-import os
 from pathlib import Path
 
 import click
 
-from navlab.cli._options import view_option, with_move_options
+from navlab.cli._options import (
+    Choice,
+    CoordinateCommand,
+    check_output,
+    view_option,
+    with_move_options,
+    writing,
+)
 from navlab.core.errors import EXIT_BUDGET, EXIT_NO_PATH, EXIT_OK, InvalidOption
 
 __all__ = ["policy"]
 
 
-@click.command()
+@click.command(cls=CoordinateCommand, epilog="""\b
+Examples:
+  navlab policy builtin:arena --goal 36,40 --start 2,6 --plot policy.png
+  navlab policy builtin:study-2 --goal 9,1 --start 0,7 --slip 0.3 --episodes 200""")
 @click.argument("map_file", metavar="MAP", type=click.Path(path_type=Path))
 @click.option("--goal", "-g", required=True, metavar="X,Y", help="Goal cell X,Y.")
 @click.option("--slip", type=float, default=0.2, show_default=True,
-              help="Probability p of slipping: 1 - p the aimed neighbour, p/2 each "
-                   "neighbouring direction.")
+              help="Probability of slipping to a neighbouring direction.")
 @click.option("--collision-cost", type=float, default=0.0, show_default=True,
               help="Added when a slipped (or aimed) move bumps.")
 @click.option("--start", "-s", default=None, metavar="X,Y",
@@ -35,18 +44,16 @@ __all__ = ["policy"]
 @click.option("--max-iterations", type=int, default=100_000, show_default=True,
               help="Bound on the sweeps (exit 3 when reached first).")
 @click.option("--episodes", type=int, default=0, show_default=True,
-              help="With --start: also run A* open loop, A* re-planned and the policy "
-                   "this many times in the slipping world (seeded Monte Carlo).")
+              help="With --start: run A* and the policy this many times (Monte Carlo).")
 @click.option("--seed", type=int, default=0, show_default=True, help="Monte Carlo seed.")
 @with_move_options
 @click.option("--json", "json_out", is_flag=True, help="Print JSON on stdout.")
 @click.option("--plot", type=click.Path(path_type=Path), default=None, metavar="FILE.png",
               help="Write values, policy arrows (and executions with --episodes).")
 @click.option("--values", "values_file", type=click.Path(path_type=Path), default=None,
-              metavar="FILE.npy", help="Write every cell's value, float64 [y, x] "
-              "(inf unreachable, nan obstacles).")
+              metavar="FILE.npy", help="Write every cell's value, float64 [y, x].")
 @view_option()
-@click.option("--unknown", type=click.Choice(["blocked", "free"]), default="blocked",
+@click.option("--unknown", type=Choice(["blocked", "free"]), default="blocked",
               show_default=True, help="ROS maps: what unknown cells are.")
 def policy(map_file: Path, goal: str, slip: float, collision_cost: float, start: str | None,
            tolerance: float, max_iterations: int, episodes: int, seed: int, connectivity: int,
@@ -54,9 +61,9 @@ def policy(map_file: Path, goal: str, slip: float, collision_cost: float, start:
            values_file: Path | None, view: str, unknown: str) -> int:
     """Expected cost-to-go and the optimal policy on MAP when moves slip (value iteration).
 
-    Each move reaches the aimed neighbour with probability 1 - SLIP and a neighbouring
-    direction (45 degrees on 8-connected grids, 90 on 4-connected) with SLIP/2 each;
-    a slip that the move model forbids bumps in place (plus --collision-cost).
+    A move reaches the aimed neighbour with probability 1 - SLIP, each neighbouring
+    direction with SLIP/2; a forbidden slip bumps in place (plus --collision-cost).
+    Exit 0 done, 1 the goal is unreachable from --start, 2 bad input, 3 not converged.
     """
     from navlab.cli._options import check_plot_path as _check_plot_path
     from navlab.cli._options import load_map_argument as _load
@@ -71,6 +78,7 @@ def policy(map_file: Path, goal: str, slip: float, collision_cost: float, start:
         _check_plot_path(plot)
     if values_file is not None and values_file.suffix.lower() != ".npy":
         raise InvalidOption(f"--values {values_file}: use a .npy file name")
+    check_output("--values", values_file)
     if episodes < 0:
         raise InvalidOption(f"--episodes must be >= 0, got {episodes}")
     if episodes and s is None:
@@ -101,19 +109,22 @@ def policy(map_file: Path, goal: str, slip: float, collision_cost: float, start:
     if values_file is not None:
         import numpy as np
 
-        values_file.parent.mkdir(parents=True, exist_ok=True)
-        tmp = values_file.with_name(values_file.name + ".tmp.npy")
-        np.save(tmp, vi.values)
-        os.replace(tmp, values_file)
+        from navlab.io._common import atomic_write
+
+        buf = io.BytesIO()
+        np.save(buf, vi.values)
+        with writing("--values", values_file):
+            atomic_write({values_file: buf.getvalue()})
     if plot is not None:
-        if cmp is not None:
-            from navlab.viz.mdp import plot_execution
+        with writing("--plot", plot):
+            if cmp is not None:
+                from navlab.viz.mdp import plot_execution
 
-            plot_execution(cmp, plot, view=view)
-        else:
-            from navlab.viz.mdp import plot_policy
+                plot_execution(cmp, plot, view=view)
+            else:
+                from navlab.viz.mdp import plot_policy
 
-            plot_policy(vi, plot, start=s, likely=likely, view=view)
+                plot_policy(vi, plot, start=s, likely=likely, view=view)
     if json_out:
         click.echo(json.dumps(out))
     else:

@@ -16,7 +16,14 @@ from typing import Any
 
 import click
 
-from navlab.cli._options import view_option, with_move_options
+from navlab.cli._options import (
+    Choice,
+    CoordinateCommand,
+    check_output,
+    view_option,
+    with_move_options,
+    writing,
+)
 from navlab.core.errors import EXIT_NO_PATH, EXIT_OK
 
 __all__ = ["replan"]
@@ -26,7 +33,10 @@ def _fmt(v: float, digits: int = 3) -> str:
     return "-" if not math.isfinite(v) else f"{v:.{digits}f}"
 
 
-@click.command()
+@click.command(cls=CoordinateCommand, epilog="""\b
+Examples (changes.json: [{"position": [2, 6], "blocked": [[10, 10], [11, 10]]}]):
+  navlab replan builtin:arena --start 2,6 --goal 36,40 --changes changes.json
+  navlab replan builtin:arena -s 2,6 -g 36,40 -c changes.json -a lpastar --gif replan.gif""")
 @click.argument("map_file", metavar="MAP", type=click.Path(path_type=Path))
 @click.option("--start", "-s", required=True, metavar="X,Y", help="The robot's first cell.")
 @click.option("--goal", "-g", required=True, metavar="X,Y", help="Goal cell X,Y.")
@@ -34,14 +44,14 @@ def _fmt(v: float, digits: int = 3) -> str:
               type=click.Path(path_type=Path),
               help='JSON list of steps {"position": [x, y], "blocked": [[x, y], ...], '
                    '"freed": [[x, y], ...]}.')
-@click.option("--algorithm", "-a", type=click.Choice(["dstar-lite", "lpastar"]),
-              default="dstar-lite", show_default=True, help="The re-planner.")
+@click.option("--algorithm", "-a", type=Choice(["dstar-lite", "lpastar"]), metavar="NAME",
+              default="dstar-lite", show_default=True, help="dstar-lite or lpastar.")
 @with_move_options
 @click.option("--json", "json_out", is_flag=True, help="Print JSON on stdout.")
 @click.option("--gif", type=click.Path(path_type=Path), default=None, metavar="FILE.gif",
               help="Write an animation: one frame per step.")
 @view_option()
-@click.option("--unknown", type=click.Choice(["blocked", "free"]), default="blocked",
+@click.option("--unknown", type=Choice(["blocked", "free"]), default="blocked",
               show_default=True, help="ROS maps: what unknown cells are.")
 def replan(map_file: Path, start: str, goal: str, changes_file: Path, algorithm: str,
            connectivity: int, diagonal_cost: float, corner_cutting: bool, json_out: bool,
@@ -65,6 +75,7 @@ def replan(map_file: Path, start: str, goal: str, changes_file: Path, algorithm:
         from navlab.core.errors import InvalidOption
 
         raise InvalidOption(f"--gif {gif}: use a .gif file name")
+    check_output("--gif", gif)
     moves = MoveModel(connectivity, diagonal_cost, corner_cutting)
     grid = _load(map_file, unknown)
     Problem(grid, s, g, moves)  # the endpoints, checked before the file
@@ -73,7 +84,8 @@ def replan(map_file: Path, start: str, goal: str, changes_file: Path, algorithm:
     if gif is not None:
         from navlab.viz.replan import write_replay_gif
 
-        write_replay_gif(out, gif, grid=grid, view=view)
+        with writing("--gif", gif):
+            write_replay_gif(out, gif, grid=grid, view=view)
     if json_out:
         rows = [st.to_dict() for st in out]
         click.echo(json.dumps({

@@ -19,6 +19,7 @@ from typing import Any
 
 import click
 
+from navlab.cli._options import Choice, coordinate_advice
 from navlab.core.errors import InvalidOption
 
 __all__ = ["ROBOT_DEFAULTS", "parse_point", "robot_options", "robot_requested", "run_robot_plan"]
@@ -51,16 +52,13 @@ def robot_options(f: Any) -> Any:
     """Add the robot options to a click command."""
     for opt in reversed([
         click.option("--world", is_flag=True,
-                     help="--start/--goal are X,Y in metres (world frame of a map with a "
-                     "resolution); results in metres too."),
+                     help="--start/--goal in metres (X,Y, e.g. 0.25,2.5); results too."),
         click.option("--radius", type=float, default=None, metavar="R",
                      help="Robot radius in metres: obstacles are inflated by it."),
-        click.option("--objective", type=click.Choice(OBJECTIVE_NAMES), default=None,
-                     help="shortest: inflate, then length; balanced: length + 2 x safety "
-                     "cost; safest: keep the widest clearance, then length + 20 x safety "
-                     "cost (default shortest)."),
+        click.option("--objective", type=Choice(OBJECTIVE_NAMES), default=None, metavar="NAME",
+                     help="shortest (default), balanced or safest (clearance first)."),
         click.option("--safety-weight", type=float, default=None, metavar="K",
-                     help="Weight of the safety cost (balanced, safest)."),
+                     help="Weight of the safety cost (balanced: 2, safest: 20)."),
         click.option("--inflation-radius", type=float, default=None, metavar="M",
                      help="ROS inflation_radius, metres (default 0.55, or 2 x radius)."),
         click.option("--cost-scaling-factor", type=float, default=None, metavar="F",
@@ -70,14 +68,13 @@ def robot_options(f: Any) -> Any:
         click.option("--simplify", is_flag=True,
                      help="Fewest waypoints with line of sight in C-space."),
         click.option("--rdp", type=float, default=None, metavar="TOL",
-                     help="Ramer-Douglas-Peucker, tolerance in metres (stays collision-free)."),
+                     help="Ramer-Douglas-Peucker simplification, tolerance in metres."),
         click.option("--smooth", is_flag=True,
                      help="Gradient smoothing that never leaves free C-space."),
         click.option("--min-spacing", type=float, default=None, metavar="M",
-                     help="Drop waypoints closer than M metres (where line of sight allows)."),
+                     help="Drop waypoints closer than M metres (line of sight allowing)."),
         click.option("--export", type=click.Path(path_type=Path), default=None,
-                     metavar="FILE", help="Write the waypoints (metres): .csv, .json, or "
-                     ".yaml (ROS nav_msgs/Path)."),
+                     metavar="FILE", help="Write the waypoints: .csv, .json or .yaml (ROS Path)."),
         click.option("--frame-id", default=None, metavar="NAME",
                      help="Frame named in the exported file (default 'map')."),
     ]):
@@ -100,7 +97,7 @@ def parse_point(text: str, flag: str) -> tuple[float, float]:
     >>> parse_point("0.25", "--goal")
     Traceback (most recent call last):
     ...
-    navlab.core.errors.InvalidOption: --goal: expected X,Y in metres (two numbers), got '0.25'
+    navlab.core.errors.InvalidOption: --goal: expected X,Y in metres (two numbers), got '0.25'; ...
     """
     parts = text.replace(" ", "").split(",")
     try:
@@ -110,7 +107,9 @@ def parse_point(text: str, flag: str) -> tuple[float, float]:
         if not (math.isfinite(x) and math.isfinite(y)):
             raise ValueError
     except ValueError:
-        raise InvalidOption(f"{flag}: expected X,Y in metres (two numbers), got {text!r}") from None
+        advice = coordinate_advice(text, flag, metres=True)
+        raise InvalidOption(f"{flag}: expected X,Y in metres (two numbers), got {text!r}; "
+                            f"{advice}") from None
     return (x, y)
 
 
@@ -153,12 +152,14 @@ def run_robot_plan(
         s: Any = parse_point(start, "--start")
         g: Any = parse_point(goal, "--goal")
     else:
-        s, g = cli.parse_cell(start, "--start"), cli.parse_cell(goal, "--goal")
+        s = cli.parse_cell(start, "--start", world_flag=True)
+        g = cli.parse_cell(goal, "--goal", world_flag=True)
     if plot is not None:
         cli.check_plot_path(plot)
     export = robot.get("export")
     if export is not None and export.suffix.lower() not in FORMATS:
         raise InvalidOption(f"--export {export}: use a .csv, .json or .yaml file name")
+    cli.check_output("--export", export)
     grid = cli.load_map_argument(map_file, unknown)
     radius = robot.get("radius")
     needs_metres = [
@@ -201,12 +202,14 @@ def run_robot_plan(
                     (plan.path_xy if grid.resolution is not None else None))
     frame = robot.get("frame_id") or "map"
     if export is not None and plan.found and waypoints_xy is not None:
-        write_waypoints(export, waypoints_xy, frame_id=frame)
+        with cli.writing("--export", export):
+            write_waypoints(export, waypoints_xy, frame_id=frame)
     if plot is not None:
         from navlab.viz.robot import plot_robot_plans
 
-        plot_robot_plans([plan], plot, processed=[processed] if processed else None,
-                         view=view)
+        with cli.writing("--plot", plot):
+            plot_robot_plans([plan], plot, processed=[processed] if processed else None,
+                             view=view)
     if json_out:
         d = plan.to_dict()
         d["map"] = cli.map_dict(grid, map_file)
@@ -217,7 +220,9 @@ def run_robot_plan(
         d["export"] = str(export) if export is not None and plan.found else None
         cli.echo(json.dumps(d))
     else:
-        cli.print_result(plan.result, grid)
+        # the reason of no path goes to stderr below: not a second time as a note
+        cli.print_result(plan.result, grid,
+                         skip_notes=() if plan.reason is None else (plan.reason,))
         _print_robot(plan, processed, waypoints_xy)
         if export is not None and plan.found:
             cli.echo(f"  exported  {export} ({frame} frame)")

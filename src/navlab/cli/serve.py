@@ -7,6 +7,7 @@ import sys
 
 import click
 
+from navlab.cli._options import Command
 from navlab.core.errors import EXIT_OK, InvalidOption
 
 __all__ = ["serve"]
@@ -21,17 +22,22 @@ def _loopback(host: str) -> bool:
         return False
 
 
-@click.command()
+@click.command(cls=Command, epilog="""\b
+Examples:
+  navlab serve --open
+  navlab serve --port 9000 --workers 2""")
 @click.option("--host", default="127.0.0.1", show_default=True,
               help="Address to listen on (another than loopback only when you mean it).")
-@click.option("--port", type=click.IntRange(0, 65535), default=8765, show_default=True)
+@click.option("--port", type=click.IntRange(0, 65535), default=8765, show_default=True,
+              help="Port to listen on.")
 @click.option("--open", "open_browser", is_flag=True, help="Open the page in a browser.")
 @click.option("--workers", type=click.IntRange(min=1), default=None,
               help="Planning threads (default: the machine's cores).")
 def serve(host: str, port: int, open_browser: bool, workers: int | None) -> int:
     """Serve the playground: draw a map, run and compare planners, drive the robot.
 
-    The page is at http://HOST:PORT/, the API's schema at /docs. Stop with Ctrl-C.
+    It prints the page's address (port 8765 on 127.0.0.1 unless --host and --port say
+    otherwise); the API's schema is at /docs. Stop with Ctrl-C.
     """
     try:
         import uvicorn

@@ -16,7 +16,14 @@ from typing import Any
 
 import click
 
-from navlab.cli._options import view_option
+from navlab.cli._options import (
+    PICTURE_SUFFIXES,
+    Command,
+    check_output,
+    grouped_events,
+    view_option,
+    writing,
+)
 from navlab.core.errors import EXIT_NO_PATH, EXIT_OK, InvalidOption
 
 __all__ = ["compare_table", "simulate", "summarize"]
@@ -93,23 +100,24 @@ def _line(r: Any) -> str:
             f"(max {r.compute_ms_max:.1f})")
 
 
-@click.command()
+@click.command(cls=Command, epilog="""\b
+Examples:
+  navlab simulate --list
+  navlab simulate u-trap --controller dwa --plot u-trap.png
+  navlab simulate corridor-box --compare dwa,vfh,bug2 --trials 3""")
 @click.argument("scenario", required=False, metavar="SCENARIO")
 @click.option("--list", "list_", is_flag=True,
               help="List the built-in scenarios, one a line, the name first.")
 @click.option("--controller", "-c", default=None, metavar="NAME",
-              help="Local controller (default: the scenario's): "
-              "dwa, pure-pursuit, ... (see --list-controllers).")
+              help="Local controller (default: the scenario's; see --list-controllers).")
 @click.option("--planner", "-p", default=None, metavar="NAME",
-              help="Global planner (default: the scenario's), or 'none' to run the "
-              "controller alone towards the goal.")
+              help="Global planner (default: the scenario's), or none.")
 @click.option("--replanner", default=None, metavar="NAME",
-              help="How the global layer re-plans: scratch (the planner anew), dstar-lite "
-              "or lpastar (incremental search; default: the scenario's).")
+              help="scratch, dstar-lite or lpastar (default: the scenario's).")
 @click.option("--param", "params", multiple=True, metavar="KEY=VALUE",
               help="A controller parameter (repeatable), e.g. --param objective=global.")
 @click.option("--seed", type=int, default=0, show_default=True,
-              help="Seed of the sensor noise; a run repeats exactly with the same seed.")
+              help="Seed of the sensor noise (the same seed repeats a run exactly).")
 @click.option("--trials", type=click.IntRange(min=1), default=1, show_default=True,
               help="Run seeds SEED, SEED+1, ... and summarise.")
 @click.option("--time-limit", type=float, default=None, metavar="S",
@@ -118,14 +126,13 @@ def _line(r: Any) -> str:
 @click.option("--plot", type=click.Path(path_type=Path), default=None, metavar="FILE.png",
               help="Picture of the trajectory (every trial's, with --trials).")
 @click.option("--gif", type=click.Path(path_type=Path), default=None, metavar="FILE.gif",
-              help="Animation of the (first) run: robot, scan, known map, DWA curves.")
+              help="Animation of the (first) run.")
 @view_option()
 @click.option("--trajectory", type=click.Path(path_type=Path), default=None,
               metavar="FILE.csv", help="The (first) run's trajectory as CSV.")
 @click.option("--list-controllers", is_flag=True, help="List the local controllers.")
 @click.option("--compare", "compare", default=None, metavar="A,B,...",
-              help="Run each of these controllers on the scenario with the same seeds "
-              "and print one table (with --plot: their first trials on one map).")
+              help="Run each of these controllers with the same seeds: one table.")
 def simulate(scenario: str | None, list_: bool, controller: str | None, planner: str | None,
              replanner: str | None, params: tuple[str, ...], seed: int, trials: int,
              time_limit: float | None,
@@ -133,10 +140,9 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
              trajectory: Path | None, list_controllers: bool, compare: str | None) -> int:
     """Drive a simulated robot through SCENARIO (a built-in name or a YAML file).
 
-    A global planner plans on the robot's known map, a local controller drives, the
-    range scanner updates the known map, and the navigator re-plans when the world
-    differs from the map. Exit 0 when the robot reached the goal (in every trial), 1
-    when it did not, 2 on bad input.
+    A planner plans on the robot's known map, a local controller drives, the scanner
+    updates the map, and the navigator re-plans. Exit 0 when the robot reached the
+    goal (in every trial), 1 when it did not, 2 on bad input.
     """
     from navlab.sim.scenario import builtin_names, load_scenario
 
@@ -154,11 +160,12 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
         return EXIT_OK
     if scenario is None:
         raise InvalidOption("give a SCENARIO (a built-in name or a file; see --list)")
-    for flag, path, suffixes in (("--plot", plot, (".png", ".svg", ".pdf", ".jpg", ".jpeg")),
+    for flag, path, suffixes in (("--plot", plot, PICTURE_SUFFIXES),
                                  ("--gif", gif, (".gif",)), ("--trajectory", trajectory,
                                                              (".csv",))):
         if path is not None and path.suffix.lower() not in suffixes:
             raise InvalidOption(f"{flag} {path}: use a {' or '.join(suffixes)} file name")
+        check_output(flag, path)
     if time_limit is not None and not (math.isfinite(time_limit) and time_limit > 0):
         raise InvalidOption(f"--time-limit must be a number of seconds > 0, got {time_limit}")
     scen = load_scenario(scenario)
@@ -211,15 +218,18 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
     if plot is not None:
         from navlab.viz.sim import plot_run
 
-        plot_run(runs if trials > 1 else runs[0], plot, view=view)
+        with writing("--plot", plot):
+            plot_run(runs if trials > 1 else runs[0], plot, view=view)
     if gif is not None:
         from navlab.viz.sim import animate_run
 
-        animate_run(runs[0], gif, view=view)
+        with writing("--gif", gif):
+            animate_run(runs[0], gif, view=view)
     if trajectory is not None:
         from navlab.io._common import atomic_write
 
-        atomic_write({trajectory: runs[0].trajectory_csv().encode()})
+        with writing("--trajectory", trajectory):
+            atomic_write({trajectory: runs[0].trajectory_csv().encode()})
     if json_out:
         if trials == 1:
             _echo(json.dumps(runs[0].to_dict()))
@@ -236,10 +246,8 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
             _echo(f"  success {sm['successes']}/{sm['trials']}, time {sm['time_s_mean']} s "
                   f"(sd {sm['time_s_std']}), length {sm['path_length_m_mean']} m, collisions "
                   f"{sm['collisions_total']}")
-        for r in runs[:1]:
-            for ev in r.events:
-                if ev["kind"] in _SHOWN:
-                    _echo(f"  t={ev['t']:.1f} s {ev['kind']}: {ev['note']}")
+        for line in grouped_events(runs[0].events, _SHOWN):  # each note once
+            _echo(f"  {line}")
         for flag, path in (("picture", plot), ("animation", gif), ("trajectory", trajectory)):
             if path is not None:
                 _echo(f"{flag}: {path}")
@@ -318,10 +326,11 @@ def _compare(scen: Any, names: str, *, planner: str | None, replanner: str | Non
     if plot is not None:
         from navlab.viz.sim import plot_run
 
-        plot_run([runs[0] for _, runs in results], plot,
-                 title=f"{scen.name}: " + ", ".join(wanted)
-                 + (f" + {plan_name}" if plan_name != "none" else " alone")
-                 + f" (seed {seed})", view=view)
+        with writing("--plot", plot):
+            plot_run([runs[0] for _, runs in results], plot,
+                     title=f"{scen.name}: " + ", ".join(wanted)
+                     + (f" + {plan_name}" if plan_name != "none" else " alone")
+                     + f" (seed {seed})", view=view)
     rows = [(name, summarize(runs)) for name, runs in results]
     if json_out:
         _echo(json.dumps({
@@ -339,10 +348,9 @@ def _compare(scen: Any, names: str, *, planner: str | None, replanner: str | Non
         for line in compare_table(rows):
             _echo("  " + line)
         for name, runs in results:
-            for ev in runs[0].events:
-                if ev["kind"] in ("unreachable", "local minimum", "collision"):
-                    _echo(f"  {name} (seed {runs[0].seed}) t={ev['t']:.1f} s "
-                          f"{ev['kind']}: {ev['note']}")
+            for line in grouped_events(runs[0].events,
+                                       ("unreachable", "local minimum", "collision")):
+                _echo(f"  {name} (seed {runs[0].seed}) {line}")
         if plot is not None:
             _echo(f"picture: {plot}")
     return EXIT_OK if any(r.success for _, runs in results for r in runs) else EXIT_NO_PATH

@@ -12,6 +12,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from navlab.core.errors import InvalidOption
+from navlab.core.suggest import unknown_name
 from navlab.local.base import Controller
 from navlab.robot.model import RobotSpec
 
@@ -56,13 +57,22 @@ def names() -> list[str]:
 
 
 def get(name: str) -> type[Controller]:
-    """The controller class registered as ``name``."""
+    """The controller class registered as ``name``; :class:`InvalidOption` otherwise.
+
+    The error lists the registered names and suggests the closest ones.
+
+    Examples
+    --------
+    >>> get("dwaa")
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.InvalidOption: unknown controller 'dwaa'; ...; did you mean 'dwa'?
+    """
     _load()
     try:
         return _REGISTRY[name]
-    except KeyError:
-        raise InvalidOption(
-            f"unknown controller {name!r}; choose one of {', '.join(names())}") from None
+    except (KeyError, TypeError):  # TypeError: not even hashable (a list, say)
+        raise InvalidOption(unknown_name("controller", name, names())) from None
 
 
 def make(name: str, robot: RobotSpec, params: Mapping[str, Any] | None = None) -> Controller:
