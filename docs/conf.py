@@ -22,6 +22,7 @@ HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE / "_ext"))
 
 import navlab  # noqa: E402
+import navlab_sg  # noqa: E402, F401  (docs/_ext: keeps A* and D* in the gallery cards)
 
 project = "navlab"
 author = "navlab contributors"
@@ -33,11 +34,11 @@ extensions = [
     "sphinx.ext.autodoc",
     "sphinx.ext.autosummary",
     "sphinx.ext.doctest",
-    "sphinx.ext.mathjax",
     "sphinx.ext.viewcode",
     "numpydoc",
     "sphinx_click",
     "sphinx_gallery.gen_gallery",
+    "navlab_offline",  # docs/_ext: no math from a CDN, nothing loaded from another host
 ]
 
 templates_path = ["_templates"]
@@ -69,6 +70,8 @@ sphinx_gallery_conf = {
     "show_memory": False,
     "plot_gallery": os.environ.get("NAVLAB_DOCS_GALLERY", "True"),
     "abort_on_example_error": True,
+    # the execution-times page loads its table script from a CDN: the site is offline
+    "write_computation_times": False,
 }
 
 # ---------------------------------------------------------------- HTML
@@ -81,5 +84,6 @@ html_theme_options = {
     "footer_start": ["copyright"],
     "footer_end": [],
 }
-html_static_path: list[str] = []
+html_static_path = ["_static"]
+html_css_files = ["navlab.css"]  # output blocks wrap (docs/_static/navlab.css)
 html_show_sourcelink = False

@@ -16,7 +16,15 @@ settings.register_profile(
     "thorough", deadline=None, max_examples=600,
     suppress_health_check=[HealthCheck.too_slow],
 )
-settings.load_profile(os.environ.get("HYPOTHESIS_PROFILE", "default"))
+# CI (CI=true, as .ci/run is run): the same examples every run, so that a red CI is
+# reproducible and a green one is not luck; developers' runs keep drawing new examples
+# (and hypothesis's database replays the failures they found).
+settings.register_profile(
+    "ci", deadline=None, max_examples=200, derandomize=True, database=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
+settings.load_profile(os.environ.get(
+    "HYPOTHESIS_PROFILE", "ci" if os.environ.get("CI", "").lower() in ("1", "true") else "default"))
 
 REPO = Path(__file__).resolve().parents[1]
 

@@ -34,3 +34,31 @@ def _scraper(block: Any, block_vars: dict[str, Any], gallery_conf: dict[str, Any
 
 def _get_sg_image_scraper() -> Any:
     return _scraper
+
+
+def _keep_planner_stars() -> None:
+    """Keep ``A*`` and ``D*`` in the gallery's card titles and tooltips.
+
+    sphinx-gallery strips reST markup from a tutorial's title and first paragraph for
+    its cards with a naive rule that removes any pair of asterisks, so "D* Lite vs A*
+    from scratch" became "D Lite vs A from scratch". In reST an asterisk right after a
+    letter or digit cannot open emphasis (and these never close one), so such
+    asterisks are protected from that rule.
+    """
+    import re
+
+    from sphinx_gallery import gen_rst
+
+    original = gen_rst._sanitize_rst
+    if getattr(original, "_navlab", False):
+        return
+
+    def sanitize(string: str) -> str:
+        protected = re.sub(r"\b(A|D|Theta|IDA)\*", "\\1\x00", string)
+        return str(original(protected)).replace("\x00", "*")
+
+    sanitize._navlab = True  # type: ignore[attr-defined]
+    gen_rst._sanitize_rst = sanitize
+
+
+_keep_planner_stars()

@@ -10,6 +10,7 @@ The public API in one place::
 See ``navlab.planners.registry.names()`` for the planners.
 """
 
+from navlab import examples
 from navlab.core import (
     Budget,
     GoalInvalid,
@@ -60,6 +61,7 @@ __all__ = [
     "__version__",
     "compare",
     "distance_field",
+    "examples",
     "inflate",
     "load_map",
     "plan",

@@ -91,3 +91,8 @@ def test_every_command_has_its_exit_codes_and_flags_documented():
         takes_json = any(o.name == "json_out" for o in cmd.params)
         if takes_json:
             assert f"``navlab {name}``" in json_page, f"{name}: JSON not documented"
+
+
+def test_examples_json_is_documented(capsys):
+    rows = _json(capsys, "examples", "--json")
+    assert rows and all(documented("examples") == set(r) for r in rows)

@@ -212,11 +212,10 @@ def builtin_map(name: str) -> GridMap:
     navlab.core.errors.InvalidOption: unknown built-in map 'room'; choose one of arena, ...
     """
     from navlab.core.errors import InvalidOption
+    from navlab.core.suggest import unknown_name
 
     if name == "arena":
         return arena_room().grid
     if name in ("study-1", "study-2"):
         return study_scenarios()[int(name[-1]) - 1].grid
-    raise InvalidOption(
-        f"unknown built-in map {name!r}; choose one of {', '.join(BUILTIN_MAPS)}"
-    )
+    raise InvalidOption(unknown_name("built-in map", name, BUILTIN_MAPS))
