@@ -89,6 +89,9 @@ def run(cmd: list[str], cache: str, cwd: str) -> tuple[float, int, str]:
     env = dict(os.environ)
     env["NUMBA_CACHE_DIR"] = cache
     env.pop("NUMBA_DISABLE_JIT", None)
+    # Python writes its bytecode caches as on a user's machine (some sandboxes set
+    # PYTHONDONTWRITEBYTECODE, which makes every start compile navlab's sources).
+    env.pop("PYTHONDONTWRITEBYTECODE", None)
     t = time.perf_counter()
     p = subprocess.run(cmd, env=env, cwd=cwd, capture_output=True, text=True, check=False)
     return time.perf_counter() - t, p.returncode, p.stdout

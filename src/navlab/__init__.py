@@ -10,37 +10,53 @@ The public API in one place::
 See ``navlab.planners.registry.names()`` for the planners.
 """
 
-from navlab import examples
-from navlab.core import (
-    Budget,
-    GoalInvalid,
-    GridMap,
-    InvalidOption,
-    MapFormatError,
-    MoveModel,
-    NavlabError,
-    PlanResult,
-    PlanStatus,
-    Problem,
-    StartInvalid,
-    UnknownAlgorithm,
-)
+from typing import TYPE_CHECKING
+
+from navlab.core.lazy import lazy_exports
 from navlab.core.version import __version__
-from navlab.io import load_map, read_scenarios, save_map
-from navlab.planners import BatchResult, Planner, compare, plan, plan_many, registry
-from navlab.planners.graph.best_first import distance_field
 
-# Robot planning pulls in scipy.ndimage: loaded on first use, not with ``import navlab``.
-_LAZY = {"CSpace": "navlab.cspace", "inflate": "navlab.cspace",
-         "plan_robot": "navlab.planners.objectives"}
+if TYPE_CHECKING:
+    from navlab import examples
+    from navlab.core import (
+        Budget,
+        GoalInvalid,
+        GridMap,
+        InvalidOption,
+        MapFormatError,
+        MoveModel,
+        NavlabError,
+        PlanResult,
+        PlanStatus,
+        Problem,
+        StartInvalid,
+        UnknownAlgorithm,
+    )
+    from navlab.cspace import CSpace, inflate
+    from navlab.io import load_map, read_scenarios, save_map
+    from navlab.planners import BatchResult, Planner, compare, plan, plan_many, registry
+    from navlab.planners.graph.best_first import distance_field
+    from navlab.planners.objectives import plan_robot
 
-
-def __getattr__(name: str) -> object:
-    if name in _LAZY:
-        import importlib
-
-        return getattr(importlib.import_module(_LAZY[name]), name)
-    raise AttributeError(f"module 'navlab' has no attribute {name!r}")
+# Every name is imported on first use (navlab.core.lazy): ``import navlab`` costs
+# neither numba nor numpy, so the command line answers --help and usage errors at
+# once; ``navlab.plan`` loads the planners the first time it is read.
+_EXPORTS = {
+    "examples": "navlab.examples",
+    **{name: "navlab.core" for name in (
+        "Budget", "GoalInvalid", "GridMap", "InvalidOption", "MapFormatError",
+        "MoveModel", "NavlabError", "PlanResult", "PlanStatus", "Problem",
+        "StartInvalid", "UnknownAlgorithm")},
+    "CSpace": "navlab.cspace",
+    "inflate": "navlab.cspace",
+    "load_map": "navlab.io",
+    "read_scenarios": "navlab.io",
+    "save_map": "navlab.io",
+    **{name: "navlab.planners" for name in (
+        "BatchResult", "Planner", "compare", "plan", "plan_many", "registry")},
+    "distance_field": "navlab.planners.graph.best_first",
+    "plan_robot": "navlab.planners.objectives",
+}
+__getattr__, __dir__ = lazy_exports(globals(), _EXPORTS)
 
 __all__ = [
     "BatchResult",

@@ -266,3 +266,30 @@ def test_report_bad_input_exits_2(capsys, tmp_path):
     assert code == 2 and "no benchmark results" in one_line(err)
     code, _, err = run(capsys, "report", tmp_path / "empty.sqlite", "--run", "zz")
     assert code == 2 and "--run zz" in one_line(err)
+
+
+def test_report_keeps_two_runs_apart_and_counts_match_the_scenario_files(
+        capsys, small_scen, tmp_path):
+    db = tmp_path / "r.sqlite"
+    assert run(capsys, "bench", small_scen, "-a", "astar", "--db", db)[0] == 0
+    # a second run into the same file: another planner set, so another run id
+    assert run(capsys, "bench", small_scen, "-a", "astar,greedy", "--db", db)[0] == 0
+    lines = len(read_scenarios(small_scen))
+    code, out, err = run(capsys, "report", db, "--out", tmp_path / "rep")
+    assert code == 0, err
+    # each run's own line: its lines times its planners, never the two runs summed
+    assert f"{lines}/{lines} queries" in out and f"{2 * lines}/{2 * lines} queries" in out
+    summary = (tmp_path / "rep" / "summary.csv").read_text().splitlines()
+    head = summary[0].split(",")
+    assert head[:3] == ["run", "map", "algorithm"]
+    body = [dict(zip(head, ln.split(","), strict=True)) for ln in summary[1:]]
+    # astar twice (once per run), greedy once; never one row of both runs summed
+    assert sorted(r["algorithm"] for r in body) == ["astar", "astar", "greedy"]
+    assert {r["queries"] for r in body} == {str(lines)}
+    assert len({r["run"] for r in body}) == 2
+    # one run asked for: no run column, the scenario file's count
+    rid = next(r["run"] for r in body if r["algorithm"] == "greedy")
+    assert run(capsys, "report", db, "--run", rid, "--out", tmp_path / "one")[0] == 0
+    one = (tmp_path / "one" / "summary.csv").read_text().splitlines()
+    assert one[0].startswith("map,algorithm,queries") and len(one) == 1 + 2
+    assert all(ln.split(",")[2] == str(lines) for ln in one[1:])

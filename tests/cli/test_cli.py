@@ -156,6 +156,22 @@ def test_compare_table_json_and_plot(capsys, tmp_path):
     assert code == 0 and png.stat().st_size > 10_000
 
 
+def test_compare_names_each_planner_it_leaves_out_and_why(capsys):
+    code, out, _ = run(capsys, "compare", ARENA, "-s", "1,10", "-g", "40,40",
+                       "--corner-cutting")
+    assert code == 0 and "\njps " not in out
+    assert "left out: jps: needs diagonal moves without corner cutting" in out
+    code, out, _ = run(capsys, "compare", ARENA, "-s", "1,10", "-g", "40,40",
+                       "--corner-cutting", "--json")
+    d = json.loads(out)
+    ran = {r["algorithm"] for r in d["results"]}
+    gone = {x["algorithm"] for x in d["left_out"]}
+    # every registered planner is either run or named with its reason, never both
+    assert ran | gone == set(registry.names()) and not ran & gone and gone == {"jps"}
+    code, out, _ = run(capsys, "compare", ARENA, "-s", "1,10", "-g", "40,40", "--json")
+    assert json.loads(out)["left_out"] == []
+
+
 def test_compare_unknown_algorithm(capsys):
     code, _, err = run(capsys, "compare", ARENA, "-s", "1,10", "-g", "40,40",
                        "--algorithms", "astar,nope")

@@ -35,12 +35,13 @@ def test_json_fields_and_exit_codes(capsys):
     code, out, _ = run(capsys, "simulate", "corridor-box", "--json", "--seed", "2")
     d = json.loads(out)
     assert code == 0 and set(d) >= FIELDS and d["success"] is True
+    assert d["replanner"] == "scratch"
     assert d["reason"] == "goal reached" and d["seed"] == 2 and d["collisions"] == 0
     assert isinstance(d["collisions"], int) and isinstance(d["steps"], int)
     code, out, _ = run(capsys, "simulate", "u-trap", "--planner", "none", "--json")
     d = json.loads(out)
     assert code == 1 and d["success"] is False and d["reason"] in REASONS
-    assert d["planner"] == "none" and d["moving_obstacles"] == 0
+    assert d["planner"] == "none" and d["replanner"] == "none" and d["moving_obstacles"] == 0
 
 
 def test_trials_summarise_seeds_in_order(capsys):

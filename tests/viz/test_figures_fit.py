@@ -194,28 +194,26 @@ def test_policy_pictures_fit(case) -> None:
 
 # ------------------------------------------------------------------ re-planning GIF
 def test_replan_frames_fit_their_captions(case) -> None:
-    from PIL import Image, ImageDraw
-
     from navlab.io.changes import ChangeStep
     from navlab.planners.incremental.replay import replay
-    from navlab.viz.replan import _LINE_PX, _wrap, replay_frames
+    from navlab.viz.replan import _ReplayFigure, replay_frames
 
     _name, grid, s, g = case
     mid = ((s[0] + g[0]) // 2, s[1])
     steps = [ChangeStep(s, blocked=(mid,)), ChangeStep(s, freed=(mid,))]
     out = replay(grid, s, g, steps, "dstar-lite", record=True)
     frames = replay_frames(out, grid=grid)
-    assert len({f.shape for f in frames}) == 1
-    width = frames[0].shape[1]
-    draw = ImageDraw.Draw(Image.new("RGB", (width, 10)))
-    for st, frame in zip(out, frames, strict=True):
-        text = f"step {st.step}: cost {st.result.cost:.2f}, expanded {st.result.expanded} " \
-               f"(A* from scratch {st.astar.expanded})"
-        lines = _wrap(draw, text, width - 4)
-        assert all(draw.textlength(line) <= width - 4 for line in lines)
-        # the caption's text never reaches the frame's right edge
-        bar = frame[: 4 + _LINE_PX * len(lines)]
-        assert (bar[:, -2:] == 255).all()
+    assert len({f.shape for f in frames}) == 1 and len(frames) == len(out)
+    fig = _ReplayFigure(out, grid=grid, view="known")
+    for i, st in enumerate(out):
+        fig.draw(i)
+        # the step counter, what changed and the cost, inside the frame, on every frame
+        title = fig.ax.title.get_text()
+        assert f"step {st.step} of {out[-1].step}" in title
+        assert not outside(fig.fig), outside(fig.fig)
+    labels = [t.get_text() for leg in fig.fig.legends for t in leg.get_texts()]
+    assert {"robot", "goal", "path", "blocked in this step"} <= set(labels)
+    assert fig.ax.get_xlabel() in ("x (cells)", "x (m)")
 
 
 # ------------------------------------------------------------------ benchmark report

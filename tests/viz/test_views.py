@@ -225,8 +225,10 @@ def test_replan_view(slam: Path, capsys, tmp_path: Path) -> None:
                     "--gif", gif, "--view", view) == 0
         with Image.open(gif) as im:
             px = np.asarray(im.convert("RGB"))
-        grey[view] = np.all(px == (163, 163, 163), axis=-1).mean()
-    assert grey["full"] > 0.8  # the whole image is mostly unknown (less the caption)
+        # of the map's pixels (the figure's white margin, title and legend apart)
+        drawn = ~np.all(px == 255, axis=-1)
+        grey[view] = np.all(px == (163, 163, 163), axis=-1).sum() / drawn.sum()
+    assert grey["full"] > 0.8  # the whole map is mostly unknown
     assert grey["known"] < 0.5
 
 

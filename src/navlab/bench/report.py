@@ -15,6 +15,11 @@ Everything is computed from the rows of a :class:`~navlab.bench.store.ResultStor
   colour: every query as a faint dot, and the medians per bucket (per length quantile
   bin when there are more than 30 buckets) as a line.
 
+A database that holds several runs is reported run by run, never summed: the tables
+then start with a ``run`` column (the first characters of the run id, which
+``navlab report --run`` takes), so each row's counts are those of one run of one
+scenario file.
+
 :func:`write_report` writes ``report.md``, ``summary.csv``, ``buckets.csv``,
 ``time_vs_length.png`` and ``expanded_vs_length.png`` (each atomically).
 """
@@ -28,7 +33,7 @@ import statistics
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
@@ -86,10 +91,23 @@ def load_rows(db: PathArg, *, run: str | None = None) -> tuple[list[dict[str, An
     return runs, rows
 
 
-def _order(rows: Iterable[dict[str, Any]]) -> list[tuple[str, str]]:
+def _order(rows: Iterable[dict[str, Any]]) -> list[tuple[str, str, str]]:
+    """The (run, map, planner) keys of ``rows`` in report order."""
     rank = {n: i for i, n in enumerate(registry.names())}
-    keys = {(r["map"], r["algorithm"]) for r in rows}
-    return sorted(keys, key=lambda k: (k[0], rank.get(k[1], len(rank)), k[1]))
+    keys = {(_run(r), r["map"], r["algorithm"]) for r in rows}
+    return sorted(keys, key=lambda k: (k[0], k[1], rank.get(k[2], len(rank)), k[2]))
+
+
+def _run(r: dict[str, Any]) -> str:
+    return str(r.get("run_id", ""))
+
+
+def _many_runs(rows: Sequence[dict[str, Any]]) -> bool:
+    return len({_run(r) for r in rows}) > 1
+
+
+#: Run ids are shown by their first characters, as ``navlab report --run`` takes them.
+RUN_ID_CHARS = 8
 
 
 def _f(v: float | None, digits: int) -> str:
@@ -118,9 +136,10 @@ def summary_table(rows: Sequence[dict[str, Any]]) -> Table:
     >>> dict(zip(head, body[0]))["median ms"], body[0][-1]
     ('3.000', '2/2')
     """
-    groups: dict[tuple[str, str], list[dict[str, Any]]] = {}
+    groups: dict[tuple[str, str, str], list[dict[str, Any]]] = {}
     for r in rows:
-        groups.setdefault((r["map"], r["algorithm"]), []).append(r)
+        groups.setdefault((_run(r), r["map"], r["algorithm"]), []).append(r)
+    many = _many_runs(rows)
     out = []
     for key in _order(rows):
         g = groups[key]
@@ -130,14 +149,14 @@ def summary_table(rows: Sequence[dict[str, Any]]) -> Table:
         solved = sum(r["status"] == "found" for r in g)
         claimed = [r for r in g if r["claims_optimal"] and r["matches_optimal"] is not None]
         matched = sum(int(r["matches_optimal"]) for r in claimed)
-        out.append([
-            key[0], key[1], str(len(g)), f"{solved}/{len(g)}",
+        out.append([*([key[0][:RUN_ID_CHARS]] if many else []),
+            key[1], key[2], str(len(g)), f"{solved}/{len(g)}",
             _f(_mean(times), 3), _f(_median(times), 3),
             _f(_mean(exp), 1), _f(_median(exp), 1),
             _f(_mean(subs), 4), _f(max(subs) if subs else None, 4),
             f"{matched}/{len(claimed)}" if claimed else "-",
         ])
-    return list(SUMMARY_COLUMNS), out
+    return (["run"] if many else []) + list(SUMMARY_COLUMNS), out
 
 
 def bucket_table(rows: Sequence[dict[str, Any]]) -> Table:
@@ -150,19 +169,22 @@ def bucket_table(rows: Sequence[dict[str, Any]]) -> Table:
     >>> bucket_table([row])[1]
     [['a.map', 'greedy', '3', '1', '1/1', '1.5000', '1.5000', '1.000']]
     """
-    groups: dict[tuple[str, str, int], list[dict[str, Any]]] = {}
+    groups: dict[tuple[str, str, str, int], list[dict[str, Any]]] = {}
     for r in rows:
-        groups.setdefault((r["map"], r["algorithm"], int(r["bucket"])), []).append(r)
+        groups.setdefault((_run(r), r["map"], r["algorithm"], int(r["bucket"])),
+                          []).append(r)
+    many = _many_runs(rows)
     out = []
-    for m, a in _order(rows):
-        for b in sorted(k[2] for k in groups if k[0] == m and k[1] == a):
-            g = groups[(m, a, b)]
+    for run, m, a in _order(rows):
+        for b in sorted(k[3] for k in groups if k[:3] == (run, m, a)):
+            g = groups[(run, m, a, b)]
             subs = [r["suboptimality"] for r in g if r["suboptimality"] is not None]
             solved = sum(r["status"] == "found" for r in g)
-            out.append([m, a, str(b), str(len(g)), f"{solved}/{len(g)}",
+            out.append([*([run[:RUN_ID_CHARS]] if many else []),
+                        m, a, str(b), str(len(g)), f"{solved}/{len(g)}",
                         _f(_mean(subs), 4), _f(max(subs) if subs else None, 4),
                         _f(_median([r["time_ms"] for r in g]), 3)])
-    return list(BUCKET_COLUMNS), out
+    return (["run"] if many else []) + list(BUCKET_COLUMNS), out
 
 
 def _csv(table: Table) -> bytes:
@@ -273,8 +295,8 @@ def plot_against_length(rows: Sequence[dict[str, Any]], metric: str = "time_ms")
     block_h = [map_rows * (panel_h + 4.0 * line) + (n + 0.8) * line for n in legend_rows]
     fig = Figure(figsize=(width, sum(block_h) + 2.0 * line), dpi=dpi, layout="constrained")
     fig.suptitle(title + " (dots: queries, lines: medians by length)", fontsize=fs * 1.1)
-    subs = [fig] if len(groups) == 1 else list(
-        fig.subfigures(len(groups), 1, height_ratios=block_h))
+    subs: list[Any] = [fig] if len(groups) == 1 else list(
+        np.atleast_1d(cast(Any, fig.subfigures(len(groups), 1, height_ratios=block_h))))
     xlog = _spread_is_large(float(r["optimal"]) for r in kept)
     ylog = _spread_is_large(float(r[metric]) for r in kept)
     first: Any = None

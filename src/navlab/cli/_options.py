@@ -13,7 +13,7 @@ import tempfile
 from collections.abc import Iterable, Iterator, Sequence
 from contextlib import contextmanager, suppress
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import click
 
@@ -24,8 +24,10 @@ from navlab.core.errors import (
     InvalidOption,
     MapFormatError,
 )
-from navlab.core.result import PlanResult
 from navlab.core.suggest import did_you_mean
+
+if TYPE_CHECKING:
+    from navlab.core.result import PlanResult
 
 __all__ = [
     "PICTURE_SUFFIXES",
@@ -452,6 +454,10 @@ def print_result(r: PlanResult, grid: Any, *, skip_notes: Iterable[str] = ()) ->
     if st.get("time_to_first_ms") is not None:
         echo(f"  first     {fmt(st['time_to_first_ms'], 3)} ms (time to the first path)")
     echo(f"  time      {fmt(r.time_ms, 3)} ms")
+    if r.setup_ms > 0:
+        what = ("numba's kernels compiled or loaded from its disk cache" if r.compiled
+                else "tables built for this map")
+        echo(f"  setup     {fmt(r.setup_ms, 1)} ms (once per process, not in time: {what})")
     from navlab.bench.tables import guarantee_text, outcome_text
 
     echo(f"  guarantee {guarantee_text(r)}")

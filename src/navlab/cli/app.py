@@ -133,6 +133,16 @@ def search_options(f: Any) -> Any:
     return f
 
 
+def check_algorithms(names: list[str]) -> None:
+    """Unknown planner names are an error before any planner's kernels are loaded."""
+    from navlab.planners import registry
+
+    known = set(registry.known_names())
+    for n in names:
+        if n not in known:
+            registry.get(n)  # raises UnknownAlgorithm, with "did you mean"
+
+
 def check_heuristic(heuristic: str | None) -> None:
     """An unknown ``--heuristic`` is an error before the map is read."""
     if heuristic is not None and heuristic != "auto":
@@ -233,10 +243,7 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
          time_limit: float | None, unknown: str, seed: int | None, iterations: int | None,
          planner_opts: tuple[str, ...], **robot: Any) -> int:
     """Plan one path on MAP and print it. Robot options (--world, --radius, ...) plan in metres."""
-    from navlab.planners import registry
-    from navlab.planners.api import plan as plan_path
-
-    registry.get(algorithm)
+    check_algorithms([algorithm])
     check_heuristic(heuristic)
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting,
                            seed, iterations, planner_opts)
@@ -251,6 +258,8 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
     if plot is not None:
         check_plot_path(plot)
     grid = load_map_argument(map_file, unknown)
+    from navlab.planners.api import plan as plan_path
+
     result = plan_path(grid, s, g, algorithm, budget=budget, record=plot is not None, **opts)
     if plot is not None:
         from navlab.viz import plot_result
@@ -287,15 +296,11 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
     The picture has one panel per planner: the expanded cells, the tree or roadmap,
     the path. Exit 0 when some planner found a path, 1 when none did, 2 on bad input.
     """
-    from navlab.planners import registry
-    from navlab.planners.api import compare as compare_all
-
     s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
     names = None
     if algorithms is not None:
         names = [a.strip() for a in algorithms.split(",") if a.strip()]
-        for n in names:
-            registry.get(n)
+        check_algorithms(names)
     check_heuristic(heuristic)
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting,
                            seed, iterations, planner_opts)
@@ -304,10 +309,14 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
     if plot is not None:
         check_plot_path(plot)
     grid = load_map_argument(map_file, unknown)
+    from navlab.planners.api import compare as compare_all
+    from navlab.planners.api import left_out
+
     results = compare_all(
         grid, s, g, names, budget=_budget(max_expansions, time_limit),
         record=plot is not None, **opts,
     )
+    skipped = left_out(grid, s, g, names, **opts)
     if plot is not None:
         from navlab.viz import plot_comparison
 
@@ -319,6 +328,7 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
             "start": list(s),
             "goal": list(g),
             "results": [r.to_dict() for r in results],
+            "left_out": [{"algorithm": a, "reason": why} for a, why in skipped],
         }))
     else:
         from navlab.bench.tables import comparison_table, print_table
@@ -328,6 +338,8 @@ def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
         # each note once: the same remark about several planners is one line
         for who, note in grouped_notes((r.algorithm, n) for r in results for n in r.notes):
             echo(f"note ({', '.join(who)}): {note}")
+        for a, why in skipped:
+            echo(f"left out: {a}: {why}")
         if plot is not None:
             echo(f"picture: {plot}")
     return status_code(results)

@@ -14,7 +14,7 @@ from navlab.core.result import PlanResult
 from navlab.planners import registry
 from navlab.planners.options import split_options
 
-__all__ = ["compare", "plan", "plan_unbound"]
+__all__ = ["compare", "left_out", "plan", "plan_unbound"]
 
 def plan(
     grid: GridMap,
@@ -177,6 +177,37 @@ def compare(
             continue
         results.append(spec.func(problem, budget=budget, record=record, **taken))
     return results
+
+
+def left_out(
+    grid: GridMap,
+    start: Sequence[int],
+    goal: Sequence[int],
+    algorithms: Iterable[str] | None = None,
+    **options: Any,
+) -> list[tuple[str, str]]:
+    """The planners :func:`compare` leaves out of its default list, each with why.
+
+    Only the default list (``algorithms=None``) leaves planners out; a list given
+    explicitly is run whole, so this returns ``[]`` for it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from navlab import GridMap
+    >>> grid = GridMap.from_occupancy(np.zeros((5, 5), bool))
+    >>> [name for name, why in left_out(grid, (0, 0), (4, 4), corner_cutting=True)]
+    ['jps']
+    """
+    if algorithms is not None:
+        return []
+    out = []
+    for name in registry.names():
+        spec, moves, _, _ = split_options(name, dict(options), strict=False)
+        why = spec.requires(Problem(grid, start, goal, moves))  # type: ignore[arg-type]
+        if why is not None:
+            out.append((name, why))
+    return out
 
 
 def suboptimality(result: PlanResult, optimum: float) -> float:

@@ -20,7 +20,8 @@ from navlab.core.problem import Problem
 from navlab.core.result import PlanResult
 from navlab.core.suggest import unknown_name
 
-__all__ = ["PlannerFunc", "PlannerSpec", "get", "names", "register", "specs"]
+__all__ = ["BUILTIN", "PlannerFunc", "PlannerSpec", "get", "known_names", "names", "register",
+           "specs"]
 
 
 #: The one entry point every planner has:
@@ -114,20 +115,27 @@ def register(spec: PlannerSpec) -> PlannerSpec:
     return spec
 
 
-_BUILTIN = (
-    "navlab.planners.graph.uninformed",
-    "navlab.planners.graph.best_first",
-    "navlab.planners.graph.bidirectional",
-    "navlab.planners.graph.jps",
-    "navlab.planners.incremental.lpa",
-    "navlab.planners.incremental.dstar_lite",
-    "navlab.planners.anyangle.theta",
-    "navlab.planners.sampling.prm",
-    "navlab.planners.sampling.rrt",
-    "navlab.planners.roadmap.visibility",
-    "navlab.planners.roadmap.voronoi",
-    "navlab.planners.fields.potential",
-)
+#: The built-in planners: each module and the names it registers, in the order of
+#: listings and comparison tables. The names are written here as well, so that
+#: ``get("astar")`` imports one module (and its kernels), not all twelve, and a
+#: misspelt name is refused before any kernel is loaded; a test checks that every
+#: module registers exactly the names listed for it.
+BUILTIN: dict[str, tuple[str, ...]] = {
+    "navlab.planners.graph.uninformed": ("bfs", "dfs"),
+    "navlab.planners.graph.best_first": ("dijkstra", "greedy", "astar"),
+    "navlab.planners.graph.bidirectional": ("bidirectional",),
+    "navlab.planners.graph.jps": ("jps",),
+    "navlab.planners.incremental.lpa": ("lpastar",),
+    "navlab.planners.incremental.dstar_lite": ("dstar-lite",),
+    "navlab.planners.anyangle.theta": ("theta-star", "lazy-theta-star"),
+    "navlab.planners.sampling.prm": ("prm",),
+    "navlab.planners.sampling.rrt": ("rrt", "rrt-connect", "rrt-star", "informed-rrt-star"),
+    "navlab.planners.roadmap.visibility": ("visibility-graph",),
+    "navlab.planners.roadmap.voronoi": ("voronoi",),
+    "navlab.planners.fields.potential": ("potential-field", "navigation-function"),
+}
+_BUILTIN = tuple(BUILTIN)
+_MODULE_OF = {name: module for module, names in BUILTIN.items() for name in names}
 
 
 _LOADED: list[bool] = []
@@ -135,13 +143,25 @@ _ORDER_CACHE: list[PlannerSpec] = []
 
 
 def _load_builtin() -> None:
-    # Importing a planner module registers its planners; the order here is the
-    # order of listings and comparison tables. Once per process.
+    # Importing a planner module registers its planners. Once per process.
     if _LOADED:
         return
     for module in _BUILTIN:
         importlib.import_module(module)
     _LOADED.append(True)
+
+
+def known_names() -> list[str]:
+    """Every planner name, built-in or registered so far, without importing a planner.
+
+    What the command line checks a typed name against before it loads any kernel.
+
+    Examples
+    --------
+    >>> known_names()[:3]
+    ['bfs', 'dfs', 'dijkstra']
+    """
+    return list(_MODULE_OF) + [n for n in _REGISTRY if n not in _MODULE_OF]
 
 
 def _ordered() -> list[PlannerSpec]:
@@ -177,11 +197,12 @@ def get(name: str) -> PlannerSpec:
     ...
     navlab.core.errors.UnknownAlgorithm: unknown algorithm 'dijsktra'; ...; did you mean 'dijkstra'?
     """
-    _load_builtin()
     try:
+        if name not in _REGISTRY and name in _MODULE_OF:
+            importlib.import_module(_MODULE_OF[name])  # this planner's module only
         return _REGISTRY[name]
     except (KeyError, TypeError):  # TypeError: not even hashable (a list, say)
-        raise UnknownAlgorithm(unknown_name("algorithm", name, names())) from None
+        raise UnknownAlgorithm(unknown_name("algorithm", name, known_names())) from None
 
 
 def names() -> list[str]:

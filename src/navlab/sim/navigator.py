@@ -237,6 +237,7 @@ class SimRun:
     scenario: str
     controller: str
     planner: str
+    replanner: str
     seed: int
     success: bool
     reason: str
@@ -289,6 +290,7 @@ class SimRun:
             "scenario": self.scenario,
             "controller": self.controller,
             "planner": self.planner,
+            "replanner": self.replanner,
             "seed": self.seed,
             "success": self.success,
             "reason": self.reason,
@@ -597,7 +599,8 @@ class Navigation:
         scen = self.scen
         return SimRun(
             scenario=scen.name, controller=scen.controller,
-            planner=scen.planner.name or "none", seed=self.seed,
+            planner=scen.planner.name or "none",
+            replanner=scen.planner.replanner if scen.planner.name else "none", seed=self.seed,
             success=self.done and self.reason == "goal reached", reason=self.reason,
             collisions=self.collisions, time_s=self.t, path_length_m=self.length,
             min_clearance_m=self.min_clear, replans=max(len(self.plans) - 1, 0),

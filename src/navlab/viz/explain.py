@@ -26,6 +26,7 @@ import numpy as np
 from matplotlib.artist import Artist
 from matplotlib.collections import PatchCollection
 from matplotlib.figure import Figure
+from matplotlib.font_manager import FontProperties
 from matplotlib.lines import Line2D
 from matplotlib.patches import FancyArrowPatch, Patch, Rectangle
 
@@ -121,10 +122,7 @@ def _arrow_ends(cell: tuple[int, int], parent: tuple[int, int],
         s = 0.22
         return (x + s * ux, y + s * uy), (px - s * ux, py - s * uy)
     # a point c + s * (ux, uy) is clear of c's label beyond s = m (|x| > tx or |y| > ty)
-    if ux and uy:
-        m = min(lay.tx, lay.ty)
-    else:
-        m = lay.tx if ux else lay.ty
+    m = min(lay.tx, lay.ty) if ux and uy else (lay.tx if ux else lay.ty)
     s0 = m + _GAP
     return (x + s0 * ux, y + s0 * uy), (px - s0 * ux, py - s0 * uy)
 
@@ -165,7 +163,7 @@ def _base_figure(trace: Trace, width: float) -> tuple[Figure, Any, _Layout]:
                      columnspacing=1.2, handlelength=1.8)
     if labels:
         leg.set_title("in a cell: g, h, f (top to bottom)" if lay.informed
-                      else "in a cell: g", prop={"size": fs})
+                      else "in a cell: g", prop=FontProperties(size=fs))
     leg_h = leg.get_window_extent(fig._get_renderer()).height / dpi  # type: ignore[attr-defined]
     bottom = leg_h + 2.8 * line  # the legend, x tick labels and x label
     height = ah + top + bottom

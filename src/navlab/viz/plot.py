@@ -57,8 +57,8 @@ from navlab.viz._layout import (
     MIN_TEXT_PT,
     UNKNOWN_BLOCKED_COLOR,
     fit_legend,
-    font_pt,
     fit_titles,
+    font_pt,
     unknown_colors,
     unknown_handles,
 )

@@ -29,7 +29,6 @@ import math
 from navlab.core.errors import InvalidOption
 from navlab.core.problem import SQRT2, MoveModel
 from navlab.core.suggest import unknown_name
-from navlab.planners.graph import _core
 
 __all__ = [
     "HEURISTICS",
@@ -40,12 +39,14 @@ __all__ = [
     "resolve_heuristic",
 ]
 
+#: Heuristic names and their codes in the kernels (``_core.H_*``; written out here so
+#: that checking a name loads no kernel; a test checks that the two agree).
 HEURISTICS: dict[str, int] = {
-    "zero": _core.H_ZERO,
-    "manhattan": _core.H_MANHATTAN,
-    "chebyshev": _core.H_CHEBYSHEV,
-    "octile": _core.H_OCTILE,
-    "euclidean": _core.H_EUCLIDEAN,
+    "zero": 0,
+    "manhattan": 1,
+    "chebyshev": 2,
+    "octile": 3,
+    "euclidean": 4,
 }
 
 
@@ -94,6 +95,8 @@ def heuristic_distance(name: str, dx: int, dy: int, moves: MoveModel = MoveModel
     >>> heuristic_distance("octile", 3, 1, MoveModel(diagonal_cost=1.0))
     3.0
     """
+    from navlab.planners.graph import _core
+
     return float(_core.heuristic(heuristic_code(name), abs(dy), abs(dx), diag_coefficient(moves)))
 
 
