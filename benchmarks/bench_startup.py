@@ -15,7 +15,9 @@ median of ``--repeat`` runs, default 3, with the range), as a user meets it:
 
 The commands: ``navlab demo --out TMP`` cold, ``navlab plan`` on a 10x10 map cold and
 warm (A*, and RRT to show its ``time_ms``), a usage error (``navlab plan MAP --start
-3``), ``navlab --help`` and ``navlab plan --help``, and ``navlab warmup`` cold and warm.
+3``), ``navlab --help`` and ``navlab plan --help``, and ``navlab warmup`` cold and warm;
+and, as the peer of the warm rows, numba alone starting and loading one cached one-line
+kernel (no navlab: the floor under any command that runs a compiled kernel).
 For ``plan --json`` runs the planner's own ``time_ms`` and ``setup_ms`` are quoted too
 (medians). Each row has its target and whether the median met it. The machine's load
 (``os.getloadavg``) before and after, the date, Python's and numba's versions head the
@@ -53,6 +55,17 @@ MAP_10 = "\n".join([
     "..........",
     "..........",
 ]) + "\n"
+
+
+#: numba's floor: import it, load one cached kernel from the disk cache, call it.
+NUMBA_FLOOR = """from numba import njit
+
+@njit(cache=True)
+def one(x):
+    return x + 1
+
+print(one(1))
+"""
 
 
 @dataclass
@@ -127,7 +140,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--repeat", type=int, default=3, help="runs per figure (median quoted)")
     ap.add_argument("--json", type=Path, default=None, help="save the figures to FILE")
     ap.add_argument("--navlab", default=None, help="the navlab command (default: installed)")
-    ap.add_argument("--skip", default="", help="comma-separated rows to skip: demo, warmup, rrt")
+    ap.add_argument("--skip", default="", help="comma-separated rows to skip: demo, warmup, rrt, floor")
     args = ap.parse_args(argv)
     skip = {s.strip() for s in args.skip.split(",") if s.strip()}
     nav = find_navlab(args.navlab)
@@ -154,6 +167,13 @@ def main(argv: list[str] | None = None) -> int:
         if "demo" not in skip:
             cases.insert(0, (Row("navlab demo --out TMP, cold", 30.0),
                              lambda i: [nav, "demo", "--out", str(work / f"demo{i}")], True, 0))
+        if "floor" not in skip:
+            # the peer of the warm rows: numba's own cost of starting and loading one
+            # cached one-line kernel (no navlab), which no navlab command can go under
+            floor = work / "numba_floor.py"
+            floor.write_text(NUMBA_FLOOR)
+            cases.append((Row("numba alone: one cached kernel, warm", None),
+                          [sys.executable, str(floor)], False, 0))
         if "warmup" not in skip:
             cases.append((Row("navlab warmup, cold", None), [nav, "warmup"], True, 0))
             cases.append((Row("navlab warmup, warm", None), [nav, "warmup"], False, 0))

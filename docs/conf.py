@@ -39,6 +39,7 @@ extensions = [
     "sphinx_click",
     "sphinx_gallery.gen_gallery",
     "navlab_offline",  # docs/_ext: no math from a CDN, nothing loaded from another host
+    "navlab_json_schema",  # docs/_ext: json.rst's field tables, from navlab/schemas
 ]
 
 templates_path = ["_templates"]

@@ -308,13 +308,16 @@ def test_a_write_that_fails_later_is_one_line_too(capsys, tmp_path, monkeypatch)
 # ------------------------------------------------------------------------ notes
 def test_each_note_is_printed_once(capsys):
     # every waypoint planner notes that the move model does not apply: once, not 10 times
-    code, out, err = run(capsys, "compare", STUDY, *Q, "--connectivity", "4")
+    # (four waypoint planners and A*: every grid planner would compile its 4-connected
+    # kernels, a minute on a cold cache, for a check of the notes)
+    code, out, err = run(capsys, "compare", STUDY, *Q, "--connectivity", "4", "--algorithms",
+                         "astar,theta-star,lazy-theta-star,prm,rrt")
     assert code == 0, err
     notes = [ln for ln in out.splitlines() if ln.startswith("note")]
     texts = [ln.split("): ", 1)[1] for ln in notes]
     assert len(texts) == len(set(texts)), notes
     (moves,) = [ln for ln in notes if "the move model (4-connected) does not apply" in ln]
-    assert moves.startswith("note (theta-star, lazy-theta-star, prm, rrt, "), moves
+    assert moves.startswith("note (theta-star, lazy-theta-star, prm, rrt): "), moves
     assert ": plans straight segments" in moves
 
 

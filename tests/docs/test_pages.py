@@ -1,7 +1,9 @@
 """The documentation's pages hold what the code does.
 
 * the examples on the pages (``>>>`` blocks in docs/*.rst) run as doctests;
-* the JSON tables (docs/json.rst) name exactly the fields each command prints;
+* the JSON tables (docs/json.rst) are rendered from the schemas in navlab/schemas, and
+  list every field of every schema (tests/cli/test_json_schemas.py checks the
+  commands' output against the schemas);
 * every command of ``navlab`` is on the command-line page (sphinx-click documents them
   all through ``:nested: full``) and its exit codes on the exit-codes page.
 """
@@ -9,15 +11,13 @@
 from __future__ import annotations
 
 import doctest
-import json
+import importlib.util
 import re
 from pathlib import Path
 
 import pytest
 
 from navlab.cli.app import app
-from navlab.io.builtin import data_path
-from tests.cli.test_cli import ARENA, run
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 PAGES = sorted(DOCS.glob("*.rst"))
@@ -31,53 +31,66 @@ def test_page_examples_run(page, capsys):
     assert res.failed == 0, out
 
 
-def documented(name: str) -> set[str]:
-    """The field names of the list-table ``:name: json-NAME`` in docs/json.rst."""
+def _schema_ext():
+    """docs/_ext/navlab_json_schema.py, the extension that renders the JSON page's tables."""
+    pytest.importorskip("docutils")
+    spec = importlib.util.spec_from_file_location(
+        "navlab_json_schema", DOCS / "_ext" / "navlab_json_schema.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    return mod
+
+
+def schema_tables() -> dict[str, list[str]]:
+    """The JSON page's ``navlab-json-schema`` tables: their ``:name:`` and targets."""
     text = (DOCS / "json.rst").read_text()
-    start = text.index(f":name: json-{name}\n")
-    block = text[start:].split("\n\n", 3)  # the options, the header row, the rows
-    rows = block[1] if block[1].lstrip().startswith("* - field") else block[2]
-    return set(re.findall(r"^   \* - ``([a-z_]+)``", rows, re.M)) - {"field"}
+    found = re.findall(r"^\.\. navlab-json-schema:: (.+)\n   :name: (json-[a-z-]+)$", text, re.M)
+    assert len(found) == text.count(".. navlab-json-schema::"), "a table without :name:"
+    return {name: targets.split() for targets, name in found}
 
 
-def _json(capsys, *args):
-    code, out, err = run(capsys, *args)
-    assert code in (0, 1), err
-    return json.loads(out)
+def test_the_json_page_lists_every_field_of_every_schema():
+    """Each property of each schema is a row of a table rendered from it: none is left out."""
+    ext = _schema_ext()
+    tables = schema_tables()
+    listed = set()
+    for targets in [*tables.values(), ["warmup"]]:  # warmup: written out, checked below
+        listed |= ext.covered(targets)
+    missing = sorted(ext.all_properties() - listed)
+    assert not missing, f"properties on no table of docs/json.rst: {missing}"
 
 
-def test_json_tables_name_the_fields_printed(capsys, tmp_path):
-    q = ("--start", "2,6", "--goal", "36,40")
-    plan = _json(capsys, "plan", ARENA, *q, "--json")
-    assert documented("plan") == set(plan)
-    extra = set()
-    for alg in (("-a", "rrt-star", "--iterations", "300"), ("-a", "prm"),
-                ("-a", "potential-field")):
-        extra |= set(_json(capsys, "plan", ARENA, *q, *alg, "--json"))
-    assert documented("plan-continuous") == extra - set(plan)
-    robot = _json(capsys, "plan", "builtin:arena", "--world", "-s", "0.25,0.25", "-g",
-                  "2.75,2.75", "--radius", "0.15", "--simplify", "--json")
-    assert documented("plan-robot") == set(robot) - set(plan)
-    cmp = _json(capsys, "compare", ARENA, *q, "--algorithms", "astar,bfs", "--json")
-    assert documented("compare") == set(cmp)
-    planners = _json(capsys, "planners", "--json")
-    assert documented("planners") == set().union(*map(set, planners))
-    code, out, err = run(capsys, "bench", data_path("arena.map.scen"), "-a", "astar",
-                         "--limit", "1", "--json")
-    assert code == 0, err
-    assert documented("bench") == set(json.loads(out.splitlines()[0]))
-    ch = tmp_path / "changes.json"
-    ch.write_text('[{"position": [1, 10], "blocked": [[8, 10]]}]')
-    rp = _json(capsys, "replan", ARENA, "-s", "1,10", "-g", "40,40", "-c", ch, "--json")
-    assert documented("replan") == set(rp)
-    assert documented("replan-step") == set(rp["initial"]) == set(rp["steps"][0])
-    pol = _json(capsys, "policy", ARENA, *q, "--json")
-    assert documented("policy") == set(pol)
-    sim = _json(capsys, "simulate", "corridor-box", "--json")
-    assert documented("simulate") == set(sim)
-    ex = _json(capsys, "explain", "builtin:study-2", "-s", "0,7", "-g", "9,1", "--json")
-    assert documented("explain") == set(ex)
-    assert documented("explain-step") == set(ex["steps"][0])
+def test_the_json_page_keeps_its_anchors():
+    text = (DOCS / "json.rst").read_text()
+    names = set(re.findall(r"^   :name: (json-[a-z-]+)$", text, re.M))
+    assert names >= {"json-plan", "json-plan-continuous", "json-plan-robot", "json-compare",
+                     "json-planners", "json-examples", "json-bench", "json-replan",
+                     "json-replan-step", "json-policy", "json-simulate", "json-warmup",
+                     "json-explain", "json-explain-step"}
+    assert set(schema_tables()) | {"json-warmup"} == names
+
+
+def test_the_written_out_warmup_table_is_what_its_schema_renders():
+    """``navlab warmup``'s table is in the page's source (tests/cli/test_warmup.py reads it)."""
+    text = (DOCS / "json.rst").read_text()
+    start = text.index(".. list-table::\n   :name: json-warmup\n")
+    end = text.index("\n\n", text.index("   * - ``", start)) + 1
+    assert text[start:end] == _schema_ext().list_table(["warmup"], "json-warmup"), (
+        "docs/json.rst's warmup table differs from warmup.schema.json: paste the output of "
+        "python docs/_ext/navlab_json_schema.py warmup")
+
+
+def test_the_tables_render_types_and_nested_fields():
+    ext = _schema_ext()
+    rows = {r.field: r for r in ext.rows(["replan"])}
+    assert rows["start"].type == "cell" and rows["map"].type == "map"
+    assert rows["totals.astar_expanded"].type == "integer, optional"
+    assert rows["steps"].type == "array of replan step"
+    rows = {r.field: r for r in ext.rows(["compare"])}
+    assert rows["left_out[].reason"].type == "string"
+    (cell,) = ext.rows(["common#/$defs/cell"])
+    assert cell.field == "cell" and cell.type == "[integer, integer]"
+    assert ext.rst_text("`a_b` c_d *e*") == r"``a_b`` c\_d \*e\*"
 
 
 def test_every_command_has_its_exit_codes_and_flags_documented():
@@ -91,8 +104,3 @@ def test_every_command_has_its_exit_codes_and_flags_documented():
         takes_json = any(o.name == "json_out" for o in cmd.params)
         if takes_json:
             assert f"``navlab {name}``" in json_page, f"{name}: JSON not documented"
-
-
-def test_examples_json_is_documented(capsys):
-    rows = _json(capsys, "examples", "--json")
-    assert rows and all(documented("examples") == set(r) for r in rows)

@@ -48,6 +48,8 @@ from typing import Any
 
 import numba
 import numba.core.config
+from numba.core import types as _types
+from numba.core.dispatcher import Dispatcher
 
 # numba sets its settings with globals().update(): typed Any, or mypy sees none of them.
 _config: Any = numba.core.config
@@ -360,7 +362,34 @@ def njit(*args: Any, **kwargs: Any) -> Any:
         kwargs.pop("cache", None)
     elif _config.CACHE_DIR != _CACHE_DIR:
         _config.CACHE_DIR = _CACHE_DIR
-    return numba.njit(*args, **kwargs)
+    made = numba.njit(*args, **kwargs)
+    if isinstance(made, Dispatcher):
+        return _plain_calls(made)
+    return lambda func: _plain_calls(made(func))
+
+
+def _plain_calls(dispatcher: Any) -> Any:
+    """Compile a kernel called from another kernel for its arguments' plain types.
+
+    numba types a constant argument of a call in compiled code as a Literal type
+    (``Literal[bool](False)``, ``Literal[int](0)``) and compiles the callee once more for
+    each such signature: the same kernel called from Python and from two other kernels
+    compiled three times, seconds each for the large ones (JPS's search: three, 24 s of
+    a cold ``navlab warmup``). navlab's kernels never dispatch on a literal value, so the
+    call is typed with the plain types (``bool``, ``int64``) and meets the
+    specialisation that calls from Python compile. A test counts the specialisations
+    after a warm-up.
+    """
+    if not isinstance(dispatcher, Dispatcher):
+        return dispatcher
+    plain = dispatcher.get_call_template
+
+    def get_call_template(args: Any, kws: Any) -> Any:
+        return plain(tuple(_types.unliteral(a) for a in args),
+                     {k: _types.unliteral(v) for k, v in kws.items()})
+
+    dispatcher.get_call_template = get_call_template
+    return dispatcher
 
 
 def _configure(root: str, environ: Mapping[str, str]) -> tuple[str, str | None]:

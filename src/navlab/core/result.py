@@ -243,7 +243,9 @@ class PlanResult:
             "notes": list(self.notes),
         }
         if self.stats is not None:
-            d.update(self.stats)
+            # a family's own statistics come after the common fields and never replace
+            # one (a test runs every planner to check that no name is shared)
+            d.update((k, v) for k, v in self.stats.items() if k not in d)
         if include_order and self.expansion_order is not None:
             d["expansion_order"] = self.expansion_order.tolist()
         return d

@@ -89,7 +89,7 @@ def potential_field(problem: Problem, *, budget: Budget | None = None, record: b
                 max_steps=steps, window=w,
                 valid=lambda a, b: checker.segment_valid_xy(float(a[0]), float(a[1]),
                                                             float(b[0]), float(b[1])))
-    stats: dict[str, Any] = {"collision_checks": checker.checks, "steps": d.steps,
+    stats: dict[str, Any] = {"collision_checks": checker.checks, "descent_steps": d.steps,
                              "stall_at": None if d.stall_at is None else
                              [round(d.stall_at[0], 6), round(d.stall_at[1], 6)]}
     if d.status == "goal":

@@ -70,6 +70,15 @@ from navlab.planners.graph._core import (
 
 # Direction indices (see _core.DR / _core.DC): E=0, W=1, S=2, N=3, SE=4, SW=5, NE=6, NW=7.
 
+# Arguments that compiled callers pass as constants are module globals, not literals in
+# the call: numba types a literal argument (``False``, ``1 << 62``) as a Literal type
+# and compiles the callee once more for it (seconds for jps_search), where a global has
+# the plain type of the call from Python, whose compiled code is then shared.
+_NO_STOP = 1 << 62
+_NO_RECORD = False
+_WRITE = True
+_AT_START = 0
+
 
 @njit(**_C)
 def _dir_index(dr, dc):  # pragma: no cover - compiled
@@ -907,8 +916,8 @@ def jps_run(
             hkeys = nk
             hvals = nv
         status = jps_search(table, wp, diag, diag_k, esc, lim, start, goal, g, parent, seen,
-                            gen, hkeys, hvals, ctr, margin, prune, np.int64(1) << 62, order,
-                            False)
+                            gen, hkeys, hvals, ctr, margin, prune, _NO_STOP, order,
+                            _NO_RECORD)
         if status != GROW:
             break
     return status, hkeys, hvals
@@ -1005,7 +1014,7 @@ def jps_plan(
                                    goal, g, parent, seen, gen, hkeys, hvals, ctr)
     if status == FOUND:
         cells = np.empty((jps_path_length(parent, goal, wp), 2), dtype=np.int64)
-        cost, length, _ = jps_cells(parent, goal, wp, diag, cells, 0, True)
+        cost, length, _ = jps_cells(parent, goal, wp, diag, cells, _AT_START, _WRITE)
     else:
         cells = np.empty((0, 2), dtype=np.int64)
         cost = np.inf
