@@ -388,7 +388,7 @@ def _plain_calls(dispatcher: Any) -> Any:
         return plain(tuple(_types.unliteral(a) for a in args),
                      {k: _types.unliteral(v) for k, v in kws.items()})
 
-    dispatcher.get_call_template = get_call_template
+    dispatcher.get_call_template = get_call_template  # type: ignore[method-assign]
     return dispatcher
 
 
