@@ -33,7 +33,8 @@ def test_compare_table_and_json(capsys, tmp_path):
     code, out, _ = run(capsys, "simulate", "clutter", "--compare", "vfh,potential",
                        "--trials", "2", "--seed", "4", "--json", "--time-limit", "40")
     d = json.loads(out)
-    assert code == 0 and d["scenario"] == "clutter" and d["planner"] == "none"
+    # exit 1: potential is stuck in both trials, so not every run reached the goal
+    assert code == 1 and d["scenario"] == "clutter" and d["planner"] == "none"
     assert d["seeds"] == [4, 5]
     by = {c["controller"]: c for c in d["controllers"]}
     assert list(by) == ["vfh", "potential"]
@@ -50,7 +51,9 @@ def test_compare_table_and_json(capsys, tmp_path):
 def test_compare_runs_with_the_scenarios_planner_or_the_one_given(capsys):
     code, out, _ = run(capsys, "simulate", "corridor-box", "--compare", "vfh,nd", "--json")
     d = json.loads(out)
-    assert d["planner"] == "astar" and code == 0
+    assert d["planner"] == "astar"
+    ok = all(t["success"] for c in d["controllers"] for t in c["trials"])
+    assert code == (0 if ok else 1)  # 0 only when every run of every controller arrived
     code, out, _ = run(capsys, "simulate", "corridor-box", "--compare", "nd", "--planner",
                        "none", "--json")
     assert json.loads(out)["planner"] == "none"

@@ -56,6 +56,20 @@ def test_trials_summarise_seeds_in_order(capsys):
     assert s["time_s_mean"] == pytest.approx(8.0)
 
 
+def test_a_lidar_with_a_minimum_range_drives_the_scenario(capsys, tmp_path):
+    # a TurtleBot3-like lidar (0.12-3.5 m): the scenario is accepted and still solved
+    f = tmp_path / "lds.yaml"
+    f.write_text("map: {room: [4, 2], resolution: 0.05}\nstart: [0.5, 1]\ngoal: [3.5, 1]\n"
+                 "world: {add: [{box: [1.8, 0.0, 2.2, 1.2]}]}\n"
+                 "robot: {radius: 0.1, max_speed: 0.22}\n"
+                 "sensor: {beams: 360, max_range: 3.5, min_range: 0.12}\n"
+                 "sim: {time_limit: 60}\n")
+    code, out, err = run(capsys, "simulate", f, "--json")
+    d = json.loads(out)
+    assert code == 0, err
+    assert d["success"] and d["collisions"] == 0
+
+
 def test_pictures_and_trajectory_files(capsys, tmp_path):
     png, gif, traj = tmp_path / "run.png", tmp_path / "run.gif", tmp_path / "run.csv"
     code, _out, _ = run(capsys, "simulate", "crossing", "--time-limit", "3", "--plot", png,
@@ -94,6 +108,8 @@ def test_pictures_and_trajectory_files(capsys, tmp_path):
      "map.ascii"),
     ("map: [\n", "not valid YAML"),
     ("sim: {dt: 0}\nmap: {room: [4, 2]}\nstart: [1, 1]\ngoal: [3, 1]\n", ":1: sim.dt"),
+    ("map: {room: [4, 2]}\nstart: [1, 1]\ngoal: [3, 1]\nsensor: {max_range: 3.5,\n"
+     "  min_range: 4}\n", ":5: sensor.min_range: must be below sensor.max_range"),
 ])
 def test_bad_scenario_files_exit_2_naming_the_key(capsys, tmp_path, body, where):
     f = tmp_path / "bad.yaml"

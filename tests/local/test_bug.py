@@ -257,3 +257,21 @@ def test_bug2_beats_bug1_on_the_wall_and_bug1_beats_bug2_on_the_spiral():
     # on the spiral Bug2 strikes the rings more than once, Bug1 never leaves
     assert len(spiral["bug2"].controller_report["hits"]) >= 2
     assert spiral["bug1"].controller_report["leaves"] == []
+
+
+def test_with_a_global_path_bug1_and_bug2_are_both_run_and_agree_until_a_hit():
+    # Issue 26 saw bug1 and bug2 give the same figures to the last digit with a global
+    # planner. Both run: the two differ only in how they follow a boundary and where
+    # they leave it, and a robot on a planned path that never strikes an obstacle
+    # never follows one. So with no hit the runs are equal; alone, on the same wall,
+    # where both strike it, they are not.
+    planned = {c: simulate(load_scenario("corridor-box").with_overrides(controller=c), seed=0)
+               for c in ("bug1", "bug2")}
+    assert [r.controller for r in planned.values()] == ["bug1", "bug2"]
+    assert all(r.controller_report["hits"] == [] for r in planned.values())
+    np.testing.assert_array_equal(planned["bug1"].trajectory, planned["bug2"].trajectory)
+    alone = {c: simulate(load_scenario("bug-wall").with_overrides(controller=c), seed=0)
+             for c in ("bug1", "bug2")}
+    assert all(r.controller_report["hits"] for r in alone.values())
+    assert alone["bug1"].trajectory.shape != alone["bug2"].trajectory.shape or not np.array_equal(
+        alone["bug1"].trajectory, alone["bug2"].trajectory)

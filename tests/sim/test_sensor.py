@@ -124,6 +124,47 @@ def test_scanner_parameters_are_checked():
         RangeScanner(beams=0)
     with pytest.raises(InvalidOption, match=r"sensor\.max_range"):
         RangeScanner(max_range=-1.0)
+    with pytest.raises(InvalidOption, match=r"sensor\.min_range must be below"):
+        RangeScanner(max_range=2.0, min_range=2.0)
+    with pytest.raises(InvalidOption, match=r"sensor\.min_range"):
+        RangeScanner(min_range=-0.1)
+
+
+def test_min_range_gives_no_reading_nearer_than_it_and_exact_ranges_beyond():
+    g = GridMap.from_occupancy(np.pad(np.zeros((18, 18), bool), 1, constant_values=True),
+                               resolution=0.1)
+    w = World(g)
+    plain = RangeScanner(beams=72, max_range=3.0)
+    lds = RangeScanner(beams=72, max_range=3.0, min_range=0.12)  # a TurtleBot3's LDS
+    x, y = 0.2, 1.0  # 0.1 m from the wall at x = 0.1
+    exact = plain.true_ranges(w, x, y, 0.0, 0.0)
+    got = lds.true_ranges(w, x, y, 0.0, 0.0)
+    near = exact < 0.12
+    assert near.any() and (~near).any()
+    assert np.isnan(got[near]).all()                     # no reading, neither hit nor free
+    np.testing.assert_array_equal(got[~near], exact[~near])
+    scan = lds.scan(w, x, y, 0.0, 0.0, np.random.default_rng(0))
+    assert scan.min_range == 0.12 and not scan.hits[near].any()
+    assert not scan.valid[near].any() and scan.valid[~near].all()
+    # with noise, a reading the noise takes below min_range is no reading either
+    noisy = RangeScanner(beams=720, max_range=3.0, min_range=0.12, noise_std=0.05)
+    r = noisy.scan(w, 0.3, 1.0, 0.0, 0.0, np.random.default_rng(1)).ranges
+    ok = ~np.isnan(r)
+    assert np.isnan(r).any() and np.all(r[ok] >= 0.12)
+
+
+def test_a_beam_with_no_reading_neither_marks_nor_clears_the_known_map():
+    g = GridMap.from_occupancy(np.zeros((10, 20), bool), resolution=0.1)
+    km = KnownMap(g)
+    km.mark_cells([(10, 5)])
+    from navlab.robot.scan import Scan
+
+    # one beam along row 5 that gave no reading: it would clear (10, 5) if read as free
+    scan = Scan((0.05, 0.45), 0.0, np.zeros(1), np.array([np.nan]), 3.0, 0.12)
+    assert km.integrate(scan).shape == (0, 3) and km.occupancy[5, 10]
+    # the same beam with nothing within range clears it
+    km.integrate(scan._replace(ranges=np.array([np.inf])))
+    assert not km.occupancy[5, 10]
 
 
 def test_bumper_feels_contact():

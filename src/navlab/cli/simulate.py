@@ -132,7 +132,8 @@ Examples:
               metavar="FILE.csv", help="The (first) run's trajectory as CSV.")
 @click.option("--list-controllers", is_flag=True, help="List the local controllers.")
 @click.option("--compare", "compare", default=None, metavar="A,B,...",
-              help="Run each of these controllers with the same seeds: one table.")
+              help="Run each of these controllers with the same seeds: one table "
+              "(exit 0 only when every run reached the goal).")
 def simulate(scenario: str | None, list_: bool, controller: str | None, planner: str | None,
              replanner: str | None, params: tuple[str, ...], seed: int, trials: int,
              time_limit: float | None,
@@ -353,4 +354,5 @@ def _compare(scen: Any, names: str, *, planner: str | None, replanner: str | Non
                 _echo(f"  {name} (seed {runs[0].seed}) {line}")
         if plot is not None:
             _echo(f"picture: {plot}")
-    return EXIT_OK if any(r.success for _, runs in results for r in runs) else EXIT_NO_PATH
+    # 0 only when every trial of every controller reached the goal (as the help says)
+    return EXIT_OK if all(r.success for _, runs in results for r in runs) else EXIT_NO_PATH

@@ -127,6 +127,9 @@ class KnownMap:
     def integrate(self, scan: Scan) -> NDArray[np.int64]:
         """Mark and clear from one scan; returns the changed cells ``(x, y, blocked)``."""
         f = self.frame
+        valid = scan.valid
+        if not valid.all():  # beams with no reading (nearer than min_range) say nothing
+            scan = scan._replace(angles=scan.angles[valid], ranges=scan.ranges[valid])
         n = scan.angles.size
         if n == 0:
             return np.zeros((0, 3), dtype=np.int64)

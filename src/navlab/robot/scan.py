@@ -27,8 +27,12 @@ class Scan(NamedTuple):
     angles : ndarray of float64, shape (n,)
         Beam directions relative to the heading, radians.
     ranges : ndarray of float64, shape (n,)
-        Metres; ``inf`` where nothing was hit within the range.
+        Metres; ``inf`` where nothing was hit within the range, ``nan`` where the beam
+        gave no reading (an obstacle nearer than ``min_range``): such a beam says
+        nothing about obstacles or free space.
     max_range : float
+    min_range : float
+        Metres (0: every return is read).
     """
 
     origin: tuple[float, float]
@@ -36,6 +40,12 @@ class Scan(NamedTuple):
     angles: NDArray[np.float64]
     ranges: NDArray[np.float64]
     max_range: float
+    min_range: float = 0.0
+
+    @property
+    def valid(self) -> NDArray[np.bool_]:
+        """Which beams gave a reading (a return, or nothing within ``max_range``)."""
+        return ~np.isnan(self.ranges)
 
     @property
     def hits(self) -> NDArray[np.bool_]:

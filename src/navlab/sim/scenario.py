@@ -45,6 +45,7 @@ robot.max_speed must be a number > 0, got -1``) and the command exits 2.
       beams: 360
       fov_deg: 360
       max_range: 4.0
+      min_range: 0.0          # metres: a return nearer than this is no reading
       noise_std: 0.01
       bumper: true
       clear_static: false     # may scans clear obstacles of the given map?
@@ -474,15 +475,15 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
                  lo=0, strict=True)
 
     sd = _field(doc, "sensor", _mapping, top.get("sensor"),
-                ("beams", "fov_deg", "max_range", "noise_std", "bumper", "bumper_skin",
-                 "clear_static"))
+                ("beams", "fov_deg", "max_range", "min_range", "noise_std", "bumper",
+                 "bumper_skin", "clear_static"))
     sens_kw: dict[str, Any] = {}
     if "beams" in sd:
         sens_kw["beams"] = sd["beams"]
     if "fov_deg" in sd:
         sens_kw["fov"] = math.radians(_field(doc, "sensor.fov_deg", _num, sd["fov_deg"], "",
                                              lo=0, strict=True, hi=360))
-    for k in ("max_range", "noise_std"):
+    for k in ("max_range", "min_range", "noise_std"):
         if k in sd:
             sens_kw[k] = _field(doc, f"sensor.{k}", _num, sd[k], "", lo=0)
     sensor = _field(doc, "sensor", RangeScanner, **sens_kw)

@@ -7,7 +7,10 @@ being infinitely thin, passes; so every return lies on the face of the square it
 entered) and against the moving discs (ray-circle intersection), at the instant of
 the scan. Gaussian range noise
 from the run's seeded generator is added to every return; a beam with no obstacle
-within ``max_range`` returns ``inf`` (ROS: a range above ``range_max``).
+within ``max_range`` returns ``inf`` (ROS: a range above ``range_max``), and a beam
+whose obstacle is nearer than ``min_range`` returns ``nan``: no reading (ROS: a range
+below ``range_min``, which consumers discard; a TurtleBot3's LDS sees nothing nearer
+than 0.12 m). Such a beam tells nothing, neither an obstacle nor free space.
 """
 
 from __future__ import annotations
@@ -53,6 +56,9 @@ class RangeScanner:
         Metres.
     noise_std : float
         Standard deviation of the Gaussian range noise, metres (0: exact).
+    min_range : float
+        Metres, below ``max_range``: a return nearer than this (after the noise) is no
+        reading, ``nan`` (default 0: every return is read).
 
     Examples
     --------
@@ -65,6 +71,7 @@ class RangeScanner:
     fov: float = 2.0 * math.pi
     max_range: float = 4.0
     noise_std: float = 0.0
+    min_range: float = 0.0
 
     def __post_init__(self) -> None:
         if isinstance(self.beams, bool) or not isinstance(self.beams, int) or self.beams < 1:
@@ -72,6 +79,10 @@ class RangeScanner:
         _number(self.fov, "sensor.fov", lo=0.0, strict=True, hi=2.0 * math.pi + 1e-9)
         _number(self.max_range, "sensor.max_range", lo=0.0, strict=True)
         _number(self.noise_std, "sensor.noise_std", lo=0.0, strict=False)
+        _number(self.min_range, "sensor.min_range", lo=0.0, strict=False)
+        if not self.min_range < self.max_range:
+            raise InvalidOption(f"sensor.min_range must be below sensor.max_range "
+                                f"({self.max_range:g} m), got {self.min_range!r}")
 
     def angles(self) -> NDArray[np.float64]:
         """Beam directions relative to the heading, radians."""
@@ -100,20 +111,24 @@ class RangeScanner:
             centres, radii = world.moving_state(t)
             ranges = np.minimum(ranges, ray_disc_distance((x, y), a, centres, radii))
         ranges[ranges > self.max_range] = np.inf
+        ranges[ranges < self.min_range] = np.nan
         return ranges
 
     def scan(self, world: World, x: float, y: float, theta: float, t: float,
              rng: np.random.Generator) -> Scan:
         """One scan at pose ``(x, y, theta)`` and time ``t``, with noise from ``rng``.
 
-        Noisy returns are clipped to ``[0, max_range]``.
+        Noisy returns are clipped to ``[0, max_range]``; one that the noise brings below
+        ``min_range`` is no reading (``nan``).
         """
         r = self.true_ranges(world, x, y, theta, t)
         if self.noise_std > 0:
             noise = rng.normal(0.0, self.noise_std, size=r.shape)
             hit = np.isfinite(r)
             r[hit] = np.clip(r[hit] + noise[hit], 0.0, self.max_range)
-        return Scan((float(x), float(y)), float(theta), self.angles(), r, self.max_range)
+            r[hit & (r < self.min_range)] = np.nan
+        return Scan((float(x), float(y)), float(theta), self.angles(), r, self.max_range,
+                    self.min_range)
 
     def to_dict(self) -> dict[str, Any]:
         """The fields, with the field of view in degrees as the scenario file writes it."""
