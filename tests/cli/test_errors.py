@@ -79,6 +79,11 @@ def bad(capsys, *args) -> str:
      "did you mean 'path'?"),
     (["bench", data_path("arena.map.scen"), "-a", "astar,jsp"], "unknown algorithm 'jsp'",
      "did you mean 'jps'?"),
+    (["plan", STUDY, *Q, "-a", "prm", "-o", "conection=knn"],
+     "unknown option(s) conection; prm takes connect_radius, connection",
+     "did you mean 'connection'?"),
+    (["simulate", "corridor-box", "--param", "horizn=2"],
+     "controller.params.horizn: dwa has no such parameter", "did you mean 'horizon'?"),
 ])
 def test_a_mistyped_name_suggests_the_closest(capsys, args, listed, hint):
     line = bad(capsys, *args)

@@ -29,6 +29,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
+from navlab.core.suggest import did_you_mean
 from navlab.local import _path
 from navlab.perception.known_map import KnownMap
 from navlab.robot.model import Command, RobotSpec, State
@@ -95,8 +96,10 @@ def check_params(name: str, given: Mapping[str, Any] | None,
     for key, value in (given or {}).items():
         where = f"controller.params.{key}"
         if key not in defaults:
+            hint = did_you_mean(key, defaults)
             raise InvalidOption(f"{where}: {name} has no such parameter; it takes "
-                                f"{', '.join(sorted(defaults))}")
+                                f"{', '.join(sorted(defaults))}"
+                                + (f"; {hint}" if hint else ""))
         d = defaults[key]
         if isinstance(d, bool):
             if not isinstance(value, bool):

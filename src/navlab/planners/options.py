@@ -12,6 +12,7 @@ from typing import Any
 
 from navlab.core.errors import InvalidOption
 from navlab.core.problem import SQRT2, MoveModel
+from navlab.core.suggest import did_you_mean
 from navlab.planners import registry
 
 __all__ = ["MOVE_OPTIONS", "planner_options", "split_options"]
@@ -98,9 +99,13 @@ def _split_uncached(
     known = planner_options()
     unknown = sorted(set(options) - known)
     if unknown:
+        every = known | set(MOVE_OPTIONS)
+        own = sorted(set(spec.options) | set(MOVE_OPTIONS))
+        hint = "; ".join(h for h in (did_you_mean(u, own) or did_you_mean(u, every)
+                                     for u in unknown) if h)
         raise InvalidOption(
-            f"unknown option(s) {', '.join(unknown)}; planners take "
-            f"{', '.join(sorted(known | set(MOVE_OPTIONS)))}"
+            f"unknown option(s) {', '.join(unknown)}; {algorithm} takes "
+            f"{', '.join(own)}" + (f"; {hint}" if hint else "")
         )
     taken = {k: v for k, v in options.items() if k in spec.options}
     ignored = sorted(k for k in options if k not in spec.options)
