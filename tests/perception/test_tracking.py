@@ -205,6 +205,18 @@ def test_an_unmapped_box_is_tracked_as_standing_still(moving_robot):
     assert max(speeds) < 0.1, max(speeds)
 
 
+def test_an_unmapped_wall_wider_than_any_disc_is_never_tracked():
+    # a 3 m wall the map lacks: one wide cluster, no disc (the known map holds it)
+    known = grid_of(room())
+    world = World(known, add=[Shape("box", (2.0, 5.0, 5.0, 5.2))])
+    tracker, history = run(world, known, (3.5, 2.0, 1.57), 30)
+    assert history[-1][1] == [] and tracker.stats["births"] == 0
+    # the same scene with a 0.4 m box instead: tracked (the cap is what left the wall out)
+    world = World(known, add=[Shape("box", (3.3, 5.0, 3.7, 5.2))])
+    tracker, history = run(world, known, (3.5, 2.0, 1.57), 30)
+    assert len(history[-1][1]) == 1
+
+
 # ------------------------------------------------------------- the beams
 def disc_scans(n: int = 20):
     known = grid_of(room())

@@ -636,6 +636,12 @@ class Tracker:
         labels, nm, order = self._clusters(pts)
         seen = np.zeros(nt, dtype=bool)
         meas = self._measure(scan, pts, labels, nm, order, beams)
+        # a cluster wider than the largest disc is no disc (an unmapped wall, a row of
+        # boxes): it is left to the known map, never tracked
+        wide = meas.extent > 2.0 * p["max_radius"]
+        if wide.any():
+            meas = _Meas(*(a[~wide] for a in meas))
+            nm = int(meas.extent.shape[0])
         born_from = np.arange(nm)
         if nm and nt:
             rad = self._rad
