@@ -228,7 +228,9 @@ def test_simulate_with_an_empty_cache_keeps_compilation_out_of_step_and_plan_tim
     # every controller step and every plan is a small share of the one-time work
     assert d["compute_ms_max"] < 0.1 * d["setup_ms"]
     assert d["plan_setup_ms"] > 0
-    assert d["plan_ms_total"] < d["plan_setup_ms"]
+    # (the planner's compilation is in setup_ms, seconds on an empty cache: all of the
+    # run's plans together are a small share of it, on a machine of any speed)
+    assert d["plan_ms_total"] < 0.1 * d["setup_ms"]
 
 
 def test_simulate_in_process_second_run_pays_nothing_once():

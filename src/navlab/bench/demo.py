@@ -18,7 +18,11 @@ the figures shown in its "study" column.
 
 from __future__ import annotations
 
+import glob
 import math
+import os
+import subprocess
+import sys
 from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -170,8 +174,79 @@ def explain_study(sc: StudyScenario, results: list[PlanResult], model: MoveModel
     return lines
 
 
+#: JPS's kernels in a process of their own, called as the demo calls them (``compare``
+#: with and without the recorded search of the pictures): the one-call entry, the
+#: search it shares with the recorded one, and the jump table.
+_JPS_WARM = """if True:
+    import numpy as np
+    from navlab import GridMap, compare
+    occ = np.zeros((6, 8), dtype=bool)
+    occ[1:5, 4] = True
+    g = GridMap.from_occupancy(occ)
+    for record in (True, False):
+        compare(g, (0, 2), (7, 2), ["jps"], record=record)
+"""
+
+
+def _compile_jps_aside() -> subprocess.Popen[bytes] | None:
+    """On a cold kernel cache, compile JPS's kernels in a second process; else ``None``.
+
+    JPS's are the demo's largest kernels (about half of a first demo's compilation, one
+    core busy for 12 s); the demo compiles the other planners' meanwhile on the other
+    core, and waits for this process only where it first runs JPS, which then loads
+    them from numba's disk cache. A failed or slow process costs nothing but the wait:
+    the demo compiles what it does not find.
+    """
+    from navlab.core.jit import cache_dir
+
+    root = cache_dir()
+    if root is None:
+        return None
+    cached = all(glob.glob(os.path.join(root, "**", f"_jps.{name}-*.nbi"), recursive=True)
+                 for name in ("jps_plan", "jps_search"))
+    if cached:
+        return None
+    try:
+        return subprocess.Popen([sys.executable, "-c", _JPS_WARM], stdin=subprocess.DEVNULL,
+                                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    except OSError:
+        return None
+
+
+def _warm_later_sections() -> None:
+    """The kernels of the demo's robot and slip sections (C-space, objectives, MDP)."""
+    from navlab.mdp.execute import warm_up as warm_mdp
+    from navlab.planners.warmup import warm_family
+
+    warm_family("robot")
+    warm_mdp()
+
+
+def _join(proc: subprocess.Popen[bytes] | None,
+          meanwhile: Callable[[], object] | None = None) -> None:
+    """Wait for ``proc``; while it runs, do ``meanwhile`` (work needed later anyway)."""
+    if proc is None:
+        return
+    if meanwhile is not None and proc.poll() is None:
+        meanwhile()
+    try:
+        proc.wait(timeout=300)
+    except subprocess.TimeoutExpired:
+        proc.kill()
+
+
 def run_demo(out: Path, echo: Echo = print) -> DemoReport:
     """Run the demo, print its tables, and write pictures and ``report.md`` into ``out``."""
+    aside = _compile_jps_aside()
+    try:
+        return _run_demo(Path(out), echo, aside)
+    finally:
+        if aside is not None and aside.poll() is None:  # the demo failed before it waited
+            aside.kill()
+            aside.wait()
+
+
+def _run_demo(out: Path, echo: Echo, aside: subprocess.Popen[bytes] | None) -> DemoReport:
     from navlab.io._common import atomic_write
     from navlab.viz import plot_comparison
 
@@ -197,8 +272,16 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
         say(ascii_map(sc.grid, sc.start, sc.goal))
         for label, slug, model in models:
             grid_names = _grid_planners(Problem(sc.grid, sc.start, sc.goal, model))
-            results = compare(sc.grid, sc.start, sc.goal, grid_names, record=True,
-                              **_model_kwargs(model))
+            # the other planners first, then JPS once its kernels are compiled aside
+            first = [n for n in grid_names if n != "jps"]
+            got = {r.algorithm: r for r in compare(sc.grid, sc.start, sc.goal, first,
+                                                   record=True, **_model_kwargs(model))}
+            if "jps" in grid_names:
+                _join(aside, _warm_later_sections if aside is not None else None)
+                aside = None
+                got.update((r.algorithm, r) for r in compare(
+                    sc.grid, sc.start, sc.goal, ["jps"], record=True, **_model_kwargs(model)))
+            results = [got[n] for n in grid_names]
             say()
             say(f"-- under {label}: {model.describe()}")
             say(_table(results, sc.reported_steps if slug == "study" else None))
@@ -211,6 +294,7 @@ def run_demo(out: Path, echo: Echo = print) -> DemoReport:
             report.files.append(png)
         say()
 
+    _join(aside)  # (when the study's models left JPS out)
     grid, scen = movingai_arena()
     say(f"== MovingAI arena.map ({grid.width}x{grid.height}), {len(scen)} published problems")
     picks = [s for s in scen if s.bucket in (3, 6, 9, 12)]
