@@ -37,3 +37,17 @@ def test_remote_loads_are_recognised():
     assert ext._REMOTE.search('<script src="//cdn.x.org/mathjax.js"></script>')
     assert not ext._REMOTE.search('<script src="_static/a.js"></script>')
     assert not ext._REMOTE.search('<a href="https://movingai.com/">a link is not a load</a>')
+
+
+def test_no_docstring_or_page_needs_mathjax():
+    # a :math: role or a math directive makes Sphinx load MathJax from a CDN; the build
+    # then fails its offline check, minutes into CI: this finds it at once
+    root = Path(__file__).resolve().parents[2]
+    files = [*sorted((root / "src" / "navlab").rglob("*.py")),
+             *sorted(p for p in (root / "docs").rglob("*.rst")
+                     if "_build" not in p.parts and "generated" not in p.parts),
+             *sorted((root / "docs" / "tutorials").glob("*.py"))]
+    found = [f"{p.relative_to(root)}:{n}" for p in files
+             for n, line in enumerate(p.read_text(encoding="utf-8").splitlines(), 1)
+             if ":math:`" in line or line.lstrip().startswith(".. math::")]
+    assert found == [], found

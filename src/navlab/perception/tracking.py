@@ -8,7 +8,7 @@ Each :meth:`Tracker.update` takes one :class:`~navlab.robot.scan.Scan` and
    point to the cell's square. A table over the cells answers almost every point in one
    look-up (a cell whose centre is within the tolerance of a blocked cell's centre is
    explained wherever in it the point lies; one farther than the tolerance plus
-   :math:`\sqrt 2` is not); the few points in between are checked exactly;
+   √2 is not); the few points in between are checked exactly;
 2. groups them by Euclidean clustering (returns within ``cluster_radius`` of each other
    are joined: :meth:`scipy.spatial.cKDTree.query_pairs` and
    :func:`scipy.sparse.csgraph.connected_components`), drops clusters of fewer than
