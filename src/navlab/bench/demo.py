@@ -250,7 +250,6 @@ def _run_demo(out: Path, echo: Echo, aside: subprocess.Popen[bytes] | None) -> D
     from navlab.io._common import atomic_write
     from navlab.viz import plot_comparison
 
-    out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     report = DemoReport()
     names = _grid_planners()

@@ -271,6 +271,7 @@ def plot_against_length(rows: Sequence[dict[str, Any]], metric: str = "time_ms")
     """
     from matplotlib.figure import Figure
     from matplotlib.lines import Line2D
+    from matplotlib.ticker import FuncFormatter
 
     from navlab.viz._layout import DOCS_WIDTH_PX, MIN_TEXT_PT
 
@@ -330,6 +331,12 @@ def plot_against_length(rows: Sequence[dict[str, Any]], metric: str = "time_ms")
                     ax.set_yscale("log")
                 if xlog:
                     ax.set_xscale("log")
+                    # lengths as plain numbers, at 1, 2, 5, 10, 20, 50, ... (matplotlib
+                    # labels every minor tick of a short log axis, 2x10^0, 3x10^0, ...,
+                    # and they run into each other)
+                    ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
+                    ax.xaxis.set_minor_formatter(FuncFormatter(
+                        lambda v, _: f"{v:g}" if f"{v:.0e}"[0] in "25" else ""))
             head = Path(m).name if m else ""
             if len(groups) > 1:
                 head = (head + ": " if head else "") + f"planners {gi + 1} of {len(groups)}"
