@@ -13,10 +13,14 @@ from navlab.sim import builtin_names, load_scenario, simulate
 REACTIVE = ["vfh", "nd", "potential", "bug1", "bug2"]
 
 #: (controller, scenario, planner) runs that a scenario is built to defeat, and why.
+DEFEATS: dict[tuple[str, str, str], str] = {}
+
+#: The same without predicting the moving obstacles (``perception.prediction: none``):
 #: crossing: a person walks across the robot's way. VFH+ reacts to where the scan
 #: shows the person now, not to where the person is going; with A*'s path pulling it
-#: ahead it turns in front of the person (seed 0), brakes, and is walked into.
-DEFEATS = {("vfh", "crossing", "astar"): "a crossing person walks into it"}
+#: ahead it turns in front of the person (seed 0), brakes, and is walked into. With
+#: the tracked prediction the guard (navlab.local.yielding) makes it wait.
+DEFEATS_UNPREDICTED = {("vfh", "crossing", "astar"): "a crossing person walks into it"}
 
 #: What the scenarios are built to show, run without a planner (seed 0).
 OUTCOMES = {
@@ -63,6 +67,10 @@ def test_the_reactive_controllers_as_the_navigators_local_layer(scenario):
             continue
         assert run.collisions == 0, (name, scenario, run.events[-3:])
         assert run.success, (name, scenario, run.reason, run.events[-3:])
+        if (name, scenario, "astar") in DEFEATS_UNPREDICTED:
+            blind = simulate(base.with_overrides(controller=name, prediction="none"), seed=0)
+            assert blind.reason == "collision"   # still so: update the table when it is not
+            assert run.controller_report.get("yield_periods", 0) > 0
 
 
 @pytest.mark.parametrize("name", REACTIVE)

@@ -32,6 +32,7 @@ from navlab.core.errors import InvalidOption
 from navlab.core.suggest import did_you_mean
 from navlab.local import _path
 from navlab.perception.known_map import KnownMap
+from navlab.perception.prediction import Moving
 from navlab.robot.model import Command, RobotSpec, State
 from navlab.robot.scan import Scan
 
@@ -61,6 +62,12 @@ class Observation(NamedTuple):
         Counts the plans; a controller resets its path state when it changes.
     dt : float
         The control period, seconds.
+    moving : Moving
+        The moving obstacles as predicted now
+        (:class:`~navlab.perception.prediction.Moving`: centres, velocities, radii
+        growing with the time ahead); empty when the navigator predicts nothing. The
+        known map does not hold them: a controller that ignores ``moving`` sees only
+        their scan returns.
     """
 
     t: float
@@ -72,6 +79,7 @@ class Observation(NamedTuple):
     path: NDArray[np.float64] | None
     path_version: int
     dt: float
+    moving: Moving = Moving.empty()
 
 
 def check_params(name: str, given: Mapping[str, Any] | None,
@@ -139,6 +147,14 @@ class Controller:
     #: navigator then counts it stuck only when it stops moving, not when it makes no
     #: progress towards the goal
     judges_progress: ClassVar[bool] = False
+    #: whether it checks its commands against the predicted moving obstacles itself
+    #: (DWA, VO, ORCA); the others are guarded by :meth:`act`
+    plans_in_time: ClassVar[bool] = False
+    #: the guard's look-ahead (:func:`navlab.local.yielding.yield_command`): seconds
+    #: the command is held, seconds standing after the stop, metres of margin
+    yield_hold: ClassVar[float] = 1.0
+    yield_buffer: ClassVar[float] = 1.0
+    yield_margin: ClassVar[float] = 0.05
 
     def __init__(self, robot: RobotSpec, params: Mapping[str, Any] | None = None) -> None:
         self.robot = robot
@@ -148,11 +164,15 @@ class Controller:
         self.record = False
         self.last_debug: dict[str, Any] | None = None
         self._events: list[dict[str, Any]] = []
+        self._yields = 0
+        self._yielding = False
 
     def reset(self, goal: tuple[float, float], state: State) -> None:
         """Start a run towards ``goal`` (metres) from ``state``."""
         self.goal = (float(goal[0]), float(goal[1]))
         self._events = []
+        self._yields = 0
+        self._yielding = False
 
     def emit(self, kind: str, note: str = "", **extra: Any) -> None:
         """Record an event of this step for the run (``kind``, a note, JSON-able extras)."""
@@ -176,9 +196,42 @@ class Controller:
         """The command for the next control period."""
         raise NotImplementedError
 
+    def act(self, obs: Observation) -> Command:
+        """:meth:`step`, guarded against the moving obstacles unless it plans in time.
+
+        A controller that does not plan in time (:attr:`plans_in_time`) has its command
+        replaced by braking when holding it would meet a predicted moving obstacle that
+        braking now avoids (:func:`navlab.local.yielding.yield_command`); each time it
+        starts to yield it emits a ``yield`` event, and :meth:`run_report` counts the
+        periods it yielded.
+        """
+        cmd = self.step(obs)
+        if self.plans_in_time or not len(obs.moving):
+            self._yielding = False
+            return cmd
+        from navlab.local.yielding import yield_command
+
+        out = yield_command(self.robot, obs.state, cmd, obs.moving, obs.dt,
+                            hold=self.yield_hold, margin=self.yield_margin,
+                            buffer=self.yield_buffer)
+        if out.yielded:
+            self._yields += 1
+            if not self._yielding:
+                self.emit("yield", f"to a moving obstacle, {out.meet_s:.1f} s away" if
+                          math.isfinite(out.meet_s) else "to a moving obstacle")
+        self._yielding = out.yielded
+        return out.command
+
     def report(self) -> dict[str, Any]:
         """Controller-specific facts for the run's report (hit points, stalls, ...)."""
         return {}
+
+    def run_report(self) -> dict[str, Any]:
+        """:meth:`report`, and the periods the guard of :meth:`act` yielded (if not 0)."""
+        out = dict(self.report())
+        if self._yields:
+            out["yield_periods"] = self._yields
+        return out
 
 
 class PathCursor:

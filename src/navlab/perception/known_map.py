@@ -14,6 +14,7 @@ their derived layers (C-space, navigation function) only when the map changed.
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -124,12 +125,20 @@ class KnownMap:
                                            name=f"{self.base.name} (known)".strip())
         return self._grid
 
-    def integrate(self, scan: Scan) -> NDArray[np.int64]:
-        """Mark and clear from one scan; returns the changed cells ``(x, y, blocked)``."""
+    def integrate(self, scan: Scan, skip: NDArray[np.bool_] | None = None) -> NDArray[np.int64]:
+        """Mark and clear from one scan; returns the changed cells ``(x, y, blocked)``.
+
+        ``skip`` (one flag per beam): beams whose return marks nothing (it hit something
+        that moves, which the known map must not keep); they still clear the cells
+        before their return.
+        """
         f = self.frame
         valid = scan.valid
+        noskip = np.zeros(scan.angles.size, dtype=bool) if skip is None else np.asarray(
+            skip, dtype=bool)
         if not valid.all():  # beams with no reading (nearer than min_range) say nothing
             scan = scan._replace(angles=scan.angles[valid], ranges=scan.ranges[valid])
+            noskip = noskip[valid]
         n = scan.angles.size
         if n == 0:
             return np.zeros((0, 3), dtype=np.int64)
@@ -158,7 +167,7 @@ class KnownMap:
         hy = oy + mark_at * np.sin(a)
         cells_hit = np.stack([np.floor((hx - f.ox) / f.res),
                               f.height - 1 - np.floor((hy - f.oy) / f.res)], axis=1)
-        cells_hit = np.where(hit[:, None], cells_hit, -1).astype(np.int64)
+        cells_hit = np.where((hit & ~noskip)[:, None], cells_hit, -1).astype(np.int64)
         cap = 8 * (int(np.max(length)) + 4)
         if self._buf.shape[0] < cap:
             self._buf = np.empty((cap, 2), dtype=np.int64)
@@ -176,6 +185,56 @@ class KnownMap:
             self.version += 1
             self._grid = None
         return np.stack([cols_c, rows_c, after[rows_c, cols_c].astype(np.int64)], axis=1)
+
+    def clear_discs(self, xy: Any, radius: Any) -> NDArray[np.int64]:
+        """Clear the observed cells that discs overlap (where something that moves is now).
+
+        The given map is never cleared. Returns the changed cells ``(x, y, blocked)``.
+
+        Examples
+        --------
+        >>> g = GridMap.from_occupancy(np.zeros((5, 10), bool), resolution=0.1)
+        >>> km = KnownMap(g)
+        >>> km.mark_cells([(5, 2), (9, 0)])
+        2
+        >>> km.clear_discs([[0.55, 0.25]], [0.1]).tolist()
+        [[5, 2, 0]]
+        """
+        pts = np.asarray(xy, dtype=np.float64).reshape(-1, 2)
+        rad = np.asarray(radius, dtype=np.float64).reshape(-1)
+        f = self.frame
+        out = []
+        h, w = self.observed.shape
+        for (cx, cy), r in zip(pts.tolist(), rad.tolist(), strict=True):
+            i0 = max(int(math.floor((cx - r - f.ox) / f.res)), 0)
+            i1 = min(int(math.floor((cx + r - f.ox) / f.res)), w - 1)
+            b0 = max(int(math.floor((cy - r - f.oy) / f.res)), 0)   # rows from the bottom
+            b1 = min(int(math.floor((cy + r - f.oy) / f.res)), h - 1)
+            if i0 > i1 or b0 > b1:
+                continue
+            ii = np.arange(i0, i1 + 1)
+            bb = np.arange(b0, b1 + 1)
+            # the nearest point of each cell's square to the centre
+            dx = np.maximum(np.maximum(f.ox + ii * f.res - cx, cx - f.ox - (ii + 1) * f.res), 0)
+            dy = np.maximum(np.maximum(f.oy + bb * f.res - cy, cy - f.oy - (bb + 1) * f.res), 0)
+            inside = dy[:, None] ** 2 + dx[None, :] ** 2 < r * r
+            jj = h - 1 - bb
+            sub = self.observed[jj[:, None], ii[None, :]] & inside
+            if sub.any():
+                rj, ci = np.nonzero(sub)
+                cols, rows = ii[ci], jj[rj]
+                self.observed[rows, cols] = False
+                still = self.static[rows, cols]
+                gone = ~still
+                out.append(np.stack([cols[gone], rows[gone], np.zeros(int(gone.sum()),
+                                                                      np.int64)], axis=1))
+        if not out:
+            return np.zeros((0, 3), dtype=np.int64)
+        changed = np.concatenate(out).astype(np.int64)
+        if len(changed):
+            self.version += 1
+            self._grid = None
+        return changed
 
     def mark_cells(self, cells: Any) -> int:
         """Mark cells ``(x, y)`` as obstacles (a bumper contact, say); returns how many changed."""

@@ -64,7 +64,7 @@ from navlab.core.grid import GridMap
 from navlab.geometry.frame import Frame
 from navlab.robot.scan import Scan
 
-__all__ = ["DEFAULTS", "Track", "Tracker"]
+__all__ = ["DEFAULTS", "Track", "Tracker", "check_options"]
 
 #: The tracker's options and their defaults (see :class:`Tracker`).
 DEFAULTS: dict[str, Any] = {
@@ -110,8 +110,14 @@ _INTS: dict[str, int] = {
 _WINDOW = 10  # the radius is averaged over about this many hits
 
 
-def _options(params: dict[str, Any]) -> dict[str, Any]:
-    """The defaults updated by ``params``, each checked (``InvalidOption`` names the key)."""
+def check_options(params: dict[str, Any]) -> dict[str, Any]:
+    """The defaults updated by ``params``, each checked (``InvalidOption`` names the key).
+
+    Examples
+    --------
+    >>> check_options({"min_points": 4})["min_points"]
+    4
+    """
     out = dict(DEFAULTS)
     for key, value in params.items():
         if key not in DEFAULTS:
@@ -327,7 +333,7 @@ class Tracker:
     """
 
     def __init__(self, static_occupancy: ArrayLike, frame: Frame, **params: Any) -> None:
-        self.params = _options(params)
+        self.params = check_options(params)
         occ = np.asarray(static_occupancy)
         if occ.ndim != 2 or occ.shape != (frame.height, frame.width):
             raise InvalidOption(f"static occupancy of shape {occ.shape} does not match the "
@@ -382,6 +388,7 @@ class Tracker:
         self._nrad = np.zeros(0, dtype=np.int64)
         self._conf = np.zeros(0, dtype=bool)
         self._t: float | None = None
+        self._beam_track = np.zeros(0, dtype=np.int64)
 
     # ------------------------------------------------------------------ steps
     def _beam_data(self, scan: Scan) -> _Beams:
@@ -639,9 +646,12 @@ class Tracker:
         # a cluster wider than the largest disc is no disc (an unmapped wall, a row of
         # boxes): it is left to the known map, never tracked
         wide = meas.extent > 2.0 * p["max_radius"]
+        label_of = np.arange(nm)                # measurement -> its cluster's label
         if wide.any():
             meas = _Meas(*(a[~wide] for a in meas))
+            label_of = np.flatnonzero(~wide)
             nm = int(meas.extent.shape[0])
+        meas_track = np.zeros(nm, dtype=np.int64)          # measurement -> track id
         born_from = np.arange(nm)
         if nm and nt:
             rad = self._rad
@@ -666,6 +676,7 @@ class Tracker:
             if len(tj):
                 self._correct(tj, z[mi, tj], rv[mi, tj], meas, mi)
                 seen[tj] = True
+                meas_track[mi] = self._id[tj]
             free = ~gated.any(axis=1)
             free[mi] = False
             born_from = np.flatnonzero(free)
@@ -682,8 +693,26 @@ class Tracker:
                 self._stats["deaths"] += int(dead.sum())
                 self._keep(~dead)
         if len(born_from):
+            meas_track[born_from] = self._next_id + np.arange(len(born_from))
             self._birth(meas, born_from, t)
+        # which track each beam's return went to
+        cluster_track = np.zeros(max(int(labels.max(initial=-1)) + 1, 0), dtype=np.int64)
+        cluster_track[label_of] = meas_track
+        bt = np.zeros(len(scan.ranges), dtype=np.int64)
+        on = labels >= 0
+        bt[beams[on]] = cluster_track[labels[on]]
+        self._beam_track = bt
         return self._snapshot(confirmed_only=True)
+
+    @property
+    def beam_track(self) -> NDArray[np.int64]:
+        """Per beam of the last scan, the id of the track its return went to (0: none).
+
+        A return goes to a track when its cluster was associated with the track or
+        started it; returns the map explains, small clusters and clusters too wide for
+        a disc go to none.
+        """
+        return self._beam_track
 
     def _visible(self, scan: Scan, j: NDArray[np.int64]) -> NDArray[np.bool_]:
         """Whether the scan could have seen tracks ``j`` (see the module notes)."""

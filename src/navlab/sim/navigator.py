@@ -42,6 +42,8 @@ from numpy.typing import NDArray
 from navlab.core.errors import InvalidOption
 from navlab.local.base import Controller, Observation, PathCursor
 from navlab.perception.known_map import KnownMap
+from navlab.perception.pipeline import Perception
+from navlab.perception.prediction import Moving
 from navlab.planners.timing import Stopwatch, one_time
 from navlab.robot.model import Command, State, apply_limits, integrate, motion
 from navlab.robot.scan import Scan
@@ -264,6 +266,8 @@ class SimRun:
     setup_ms: float = 0.0
     control_setup_ms: float = 0.0
     compiled: bool = False
+    min_gap_moving_m: float = math.inf
+    tracks: dict[str, Any] = field(default_factory=dict)
 
     #: columns of :attr:`trajectory`
     COLUMNS = ("t", "x", "y", "theta", "v", "omega", "vx", "vy", "clearance")
@@ -299,6 +303,7 @@ class SimRun:
             "path_length_m": num(self.path_length_m),
             "min_clearance_m": num(self.min_clearance_m),
             "min_gap_m": num(self.min_clearance_m - self.radius),
+            "min_gap_moving_m": num(self.min_gap_moving_m),
             "replans": self.replans,
             "steps": self.steps,
             "moving_obstacles": self.moving_obstacles,
@@ -313,6 +318,7 @@ class SimRun:
             "goal_distance_m": num(math.hypot(final[1] - self.goal[0], final[2] - self.goal[1])),
             "events": self.events,
             "controller_report": self.controller_report,
+            "tracks": self.tracks,
         }
 
     def trajectory_csv(self) -> str:
@@ -321,6 +327,75 @@ class SimRun:
         for row in self.trajectory:
             lines.append(",".join("" if not math.isfinite(v) else f"{v:.9g}" for v in row))
         return "\n".join(lines) + "\n"
+
+
+class _TrackScore:
+    """The moving-obstacle predictions against the truth, step by step.
+
+    Each step the predicted discs are matched to the true moving discs (an optimal
+    assignment on the distance between centres, a pair farther apart than the true
+    radius plus 0.5 m is no match). Counted: the errors of the matched positions and
+    velocities, an **identity switch** each time a true disc is matched to another id
+    than the one it had last, and the **false tracks**: the ids never matched to any
+    true disc (a phantom that moves).
+    """
+
+    GATE = 0.5
+
+    def __init__(self, world: World) -> None:
+        self.world = world
+        self.last: dict[int, int] = {}       # true index -> last id matched
+        self.switches = 0
+        self.matched: set[int] = set()
+        self.ids: set[int] = set()
+        self.sq_pos: list[float] = []
+        self.sq_vel: list[float] = []
+        self.most = 0
+
+    def update(self, t: float, moving: Moving) -> None:
+        n = len(moving)
+        if n == 0:
+            return
+        self.most = max(self.most, n)
+        self.ids.update(int(i) for i in moving.ids)
+        if not self.world.moving:
+            return
+        from scipy.optimize import linear_sum_assignment
+
+        xy, v, rad = self.world.moving_truth(t)
+        d = np.hypot(moving.xy[:, None, 0] - xy[None, :, 0], moving.xy[:, None, 1] - xy[None, :, 1])
+        ok = d <= rad[None, :] + self.GATE
+        rows, cols = linear_sum_assignment(np.where(ok, d, 1e9))
+        for i, k in zip(rows.tolist(), cols.tolist(), strict=True):
+            if not ok[i, k]:
+                continue
+            tid = int(moving.ids[i])
+            self.matched.add(tid)
+            if k in self.last and self.last[k] != tid:
+                self.switches += 1
+            self.last[k] = tid
+            self.sq_pos.append(float(d[i, k]) ** 2)
+            self.sq_vel.append(float(np.sum((moving.v[i] - v[k]) ** 2)))
+
+    def report(self, prediction: str, final: Moving, tracker: Any) -> dict[str, Any]:
+        def rms(a: list[float]) -> float | None:
+            return round(math.sqrt(sum(a) / len(a)), 6) if a else None
+
+        out: dict[str, Any] = {
+            "prediction": prediction,
+            "final": len(final),
+            "most": self.most,
+            "ids": len(self.ids),
+            "id_switches": self.switches,
+            "false_tracks": len(self.ids - self.matched) if self.world.moving else len(self.ids),
+            "position_rms_m": rms(self.sq_pos),
+            "velocity_rms_m_s": rms(self.sq_vel),
+        }
+        if tracker is not None:
+            st = tracker.stats
+            out.update(births=st["births"], confirmed_ever=st["tracks_confirmed"],
+                       confirmed_final=st["confirmed"])
+        return out
 
 
 def _make_controller(scen: Scenario) -> Controller:
@@ -370,6 +445,13 @@ class Navigation:
         self.world = world = scen.world()
         self.known = KnownMap(scen.known, clear_static=scen.clear_static,
                               depth=3.0 * scen.sensor.noise_std + 1e-6)
+        pe = scen.perception
+        self.perception = Perception(self.known, prediction=pe.prediction, world=world,
+                                     tracker=pe.tracker, min_speed=pe.min_speed,
+                                     horizon=pe.horizon, max_growth=pe.max_growth,
+                                     noise_std=scen.sensor.noise_std)
+        self.moving = Moving.empty()
+        self.track_score = _TrackScore(world)
         self.ctrl = ctrl = _make_controller(scen)
         ctrl.record = record
         self.state = state = State(scen.start[0], scen.start[1], scen.heading)
@@ -380,8 +462,14 @@ class Navigation:
             ctrl.reset(scen.goal, state)
             warm = scen.sensor.scan(world, state.x, state.y, state.theta, 0.0,
                                     np.random.default_rng(0))
-            ctrl.step(Observation(0.0, state, warm, False, KnownMap(scen.known), scen.goal,
-                                  None, 0, scen.sim.dt))
+            # a moving disc far away, so that the controller's moving-obstacle code is
+            # loaded too; and the tracker's first update (SciPy's modules) on a copy
+            far = Moving(0.0, np.array([0]), np.array([[1e6, 1e6]]), np.array([[0.1, 0.0]]),
+                         np.array([0.3]), np.array([0.01]))
+            ctrl.act(Observation(0.0, state, warm, False, KnownMap(scen.known), scen.goal,
+                                 None, 0, scen.sim.dt, far))
+            if pe.prediction == "tracked":
+                Perception(KnownMap(scen.known), tracker=pe.tracker).update(warm, 0.0)
             ctrl.reset(scen.goal, state)
             ctrl.pop_events()
         self.gp = (GlobalPlanner(scen.planner.name, dict(scen.planner.options),
@@ -396,6 +484,7 @@ class Navigation:
         self.in_contact = False
         self.length = 0.0
         self.min_clear = math.inf
+        self.min_gap_moving = math.inf
         self.compute: list[float] = []
         self.traj: list[tuple[float, ...]] = []
         self.plans: list[PlanRecord] = []
@@ -443,6 +532,11 @@ class Navigation:
     def _sample(self, moving: bool = True) -> None:
         c = self._clearance_now()
         self.min_clear = min(self.min_clear, c)
+        if self.world.moving:
+            xy, rad = self.world.moving_state(self.t)
+            gap = np.hypot(xy[:, 0] - self.state.x, xy[:, 1] - self.state.y) - rad
+            self.min_gap_moving = min(self.min_gap_moving,
+                                      float(gap.min()) - self.scen.robot.radius)
         st = self.state
         if moving:
             self.traj.append((self.t, st.x, st.y, st.theta, st.v, st.omega, st.vx, st.vy, c))
@@ -476,7 +570,8 @@ class Navigation:
         # ---- sense
         scan = scen.sensor.scan(world, state.x, state.y, state.theta, t, self.rng)
         self.scan = scan
-        changed = known.integrate(scan)
+        self.moving, changed = self.perception.update(scan, t)
+        self.track_score.update(t, self.moving)
         self.last_changed = changed
         if self.record and len(changed):
             self.changes.append((t, changed))
@@ -533,9 +628,9 @@ class Navigation:
                 self.debug.append(None)
         else:
             obs = Observation(t, state, scan, contact, known, goal, self.path,
-                              self.path_version, dt)
+                              self.path_version, dt, self.moving)
             t0 = Stopwatch()  # the step's own work: a kernel's first load is left out
-            cmd = ctrl.step(obs)
+            cmd = ctrl.act(obs)
             self.compute.append(t0.elapsed_ms(tables=True))
             self.control_setup_ms += t0.kernel_ms()
             if self.record:
@@ -609,9 +704,12 @@ class Navigation:
             trajectory=np.array(self.traj, dtype=np.float64).reshape(-1, len(SimRun.COLUMNS)),
             plans=self.plans, scans=self.scans, events=self.events,
             known_changes=self.changes, known_final=self.known.grid, debug=self.debug,
-            controller_report=self.ctrl.report(), world=self.world,
+            controller_report=self.ctrl.run_report(), world=self.world,
             holonomic=scen.robot.holonomic, setup_ms=self.setup_ms,
-            control_setup_ms=self.control_setup_ms, compiled=self.compiled)
+            control_setup_ms=self.control_setup_ms, compiled=self.compiled,
+            min_gap_moving_m=self.min_gap_moving,
+            tracks=self.track_score.report(scen.perception.prediction, self.moving,
+                                           self.perception.tracker))
 
 
 def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every: float = 2.0,

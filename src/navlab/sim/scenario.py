@@ -49,6 +49,12 @@ robot.max_speed must be a number > 0, got -1``) and the command exits 2.
       noise_std: 0.01
       bumper: true
       clear_static: false     # may scans clear obstacles of the given map?
+    perception:               # the obstacles that move (navlab.perception)
+      prediction: tracked     # tracked (from the scan) | oracle (the truth) | none
+      tracker: {}             # the tracker's options (navlab.perception.tracking)
+      min_speed: 0.1          # m/s: slower tracks are left to the known map
+      horizon: 3.0            # seconds over which the predicted radius grows ...
+      max_growth: 0.3         # ... by at most this many m/s
     planner:
       name: astar             # any registered planner, or none
       options: {}             # its options (heuristic, weight, connectivity, ...)
@@ -84,12 +90,14 @@ import yaml
 from navlab.core.errors import InvalidOption, MapFormatError, NavlabError
 from navlab.core.grid import GridMap
 from navlab.core.suggest import with_suggestion
+from navlab.perception.prediction import PREDICTIONS
 from navlab.robot.model import KINDS, RobotSpec
 from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MODES, MovingDisc, Shape, World, rasterize
 
 __all__ = [
     "REPLANNERS",
+    "PerceptionConfig",
     "PlannerConfig",
     "Scenario",
     "SimConfig",
@@ -106,7 +114,7 @@ __all__ = [
 REPLANNERS = ("scratch", "dstar-lite", "lpastar")
 
 _TOP = ("name", "description", "map", "world", "robot", "start", "heading_deg", "goal",
-        "goal_tolerance", "sensor", "planner", "controller", "sim")
+        "goal_tolerance", "sensor", "perception", "planner", "controller", "sim")
 
 
 @dataclass(frozen=True)
@@ -118,6 +126,27 @@ class PlannerConfig:
     objective: str = "shortest"
     margin: float = 0.1
     replanner: str = "scratch"
+
+
+@dataclass(frozen=True)
+class PerceptionConfig:
+    """What the robot makes of the obstacles its map lacks (``perception:``).
+
+    ``prediction``: ``tracked`` (the scan's unexplained returns tracked,
+    :class:`~navlab.perception.tracking.Tracker`; the ones that move predicted at
+    constant velocity, :class:`~navlab.perception.prediction.TrackedPredictor`), ``oracle``
+    (the true moving obstacles, for ablations) or ``none`` (every return is a static
+    point of the known map, as before tracking). With a prediction, the returns of a
+    moving obstacle are not written into the known map and the cells its disc covers
+    are cleared there (no trails). ``tracker``: the tracker's options; ``min_speed``,
+    ``horizon``, ``max_growth``: the tracked predictor's.
+    """
+
+    prediction: str = "tracked"
+    tracker: Mapping[str, Any] = field(default_factory=dict)
+    min_speed: float = 0.1
+    horizon: float = 3.0
+    max_growth: float = 0.3
 
 
 @dataclass(frozen=True)
@@ -154,6 +183,7 @@ class Scenario:
     controller: str
     controller_params: Mapping[str, Any]
     sim: SimConfig
+    perception: PerceptionConfig = PerceptionConfig()
 
     def world(self) -> World:
         """The world this scenario describes."""
@@ -162,7 +192,8 @@ class Scenario:
     def with_overrides(self, *, controller: str | None = None, planner: str | None = None,
                        time_limit: float | None = None,
                        controller_params: Mapping[str, Any] | None = None,
-                       replanner: str | None = None) -> Scenario:
+                       replanner: str | None = None,
+                       prediction: str | None = None) -> Scenario:
         """A copy with the command line's choices (``planner="none"`` runs without one).
 
         A different controller starts from its own default parameters (the file's were
@@ -181,6 +212,12 @@ class Scenario:
                     f"--replanner must be one of {', '.join(REPLANNERS)}, got {replanner!r}",
                     replanner, REPLANNERS))
             s = replace(s, planner=replace(s.planner, replanner=replanner))
+        if prediction is not None:
+            if prediction not in PREDICTIONS:
+                raise InvalidOption(with_suggestion(
+                    f"--prediction must be one of {', '.join(PREDICTIONS)}, got {prediction!r}",
+                    prediction, PREDICTIONS))
+            s = replace(s, perception=replace(s.perception, prediction=prediction))
         if time_limit is not None:
             s = replace(s, sim=replace(s.sim, time_limit=_num(time_limit, "--time-limit",
                                                                lo=0, strict=True)))
@@ -494,6 +531,8 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
                             lo=0, strict=True))
               if sd.get("bumper", True) else None)
 
+    perception = _perception(doc, top.get("perception"))
+
     pd = _field(doc, "planner", _mapping, top.get("planner"),
                 ("name", "options", "objective", "margin", "replanner"))
     pname = pd.get("name", "astar")
@@ -557,9 +596,31 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
         start=(start[0], start[1]), heading=heading, goal=(goal[0], goal[1]),
         goal_tolerance=tol, sensor=sensor, bumper=bumper,
         clear_static=bool(sd.get("clear_static", False)), planner=planner,
-        controller=cname, controller_params=dict(params), sim=sim)
+        controller=cname, controller_params=dict(params), sim=sim, perception=perception)
     _check_endpoints(doc, scen)
     return scen
+
+
+def _perception(doc: _Doc, value: Any) -> PerceptionConfig:
+    pe = _field(doc, "perception", _mapping, value,
+                ("prediction", "tracker", "min_speed", "horizon", "max_growth"))
+    pred = pe.get("prediction", "tracked")
+    if pred not in PREDICTIONS:
+        raise doc.error("perception.prediction", with_suggestion(
+            f"must be one of {', '.join(PREDICTIONS)}, got {pred!r}", pred, PREDICTIONS))
+    topts = pe.get("tracker") or {}
+    if not isinstance(topts, dict):
+        raise doc.error("perception.tracker", "must be a mapping of tracker options")
+    from navlab.perception.tracking import DEFAULTS, check_options
+
+    _field(doc, "perception.tracker", _mapping, topts, tuple(DEFAULTS))
+    try:
+        check_options(topts)
+    except InvalidOption as e:
+        raise doc.error("perception.tracker", str(e)) from None
+    nums = {k: _field(doc, f"perception.{k}", _num, pe.get(k, d), "", lo=0)
+            for k, d in (("min_speed", 0.1), ("horizon", 3.0), ("max_growth", 0.3))}
+    return PerceptionConfig(prediction=pred, tracker=dict(topts), **nums)
 
 
 def _check_endpoints(doc: _Doc, s: Scenario) -> None:

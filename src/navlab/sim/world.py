@@ -316,6 +316,23 @@ class World:
         return (np.array([m.position(t) for m in self.moving]),
                 np.array([m.radius for m in self.moving]))
 
+    def moving_truth(self, t: float) -> tuple[NDArray[np.float64], NDArray[np.float64],
+                                              NDArray[np.float64]]:
+        """Centres ``(k, 2)`` (m), velocities ``(k, 2)`` (m/s) and radii ``(k,)`` at ``t``.
+
+        The velocity is the one the obstacle has just after ``t`` (a waypoint route's
+        current piece), for the oracle predictor.
+        """
+        if not self.moving:
+            return np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0)
+        xy = np.array([m.position(t) for m in self.moving])
+        v = np.zeros((len(self.moving), 2))
+        for k, m in enumerate(self.moving):
+            p = m.pieces(t, t + 1e-3)
+            if p:
+                v[k] = p[0][4], p[0][5]
+        return xy, v, np.array([m.radius for m in self.moving])
+
     def first_contact(self, x: float, y: float, heading: float, speed: float, turn: float,
                       duration: float, radius: float, t0: float) -> Contact | None:
         """The robot's first overlap with anything true, moving from time ``t0``.

@@ -1,0 +1,134 @@
+r"""One scan in, the robot's picture of the world out: the known map and what moves.
+
+:class:`Perception` is what the navigator (or a real robot's node) calls once per scan:
+
+1. the tracker (with ``prediction: tracked``) takes the scan
+   (:meth:`~navlab.perception.tracking.Tracker.update`);
+2. the predictor answers the moving obstacles now
+   (:class:`~navlab.perception.prediction.Moving`);
+3. the scan is written into the known map, except the returns of the moving
+   obstacles (a tracked one's returns, or for the oracle those within
+   ``2 noise + half a cell`` of a true moving disc): a person walking by leaves no
+   trail of blocked cells;
+4. the observed cells that the moving discs (grown by half a cell) cover now are
+   cleared, so that what a moving obstacle's returns marked before it was known to
+   move (its first scans, while its track was tentative) goes again.
+
+With ``prediction: none`` it is the known map alone, as before tracking.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navlab.core.errors import InvalidOption
+from navlab.perception.known_map import KnownMap
+from navlab.perception.prediction import PREDICTIONS, Moving, OraclePredictor, TrackedPredictor
+from navlab.robot.scan import Scan
+
+__all__ = ["Perception"]
+
+
+class Perception:
+    """The known map, the tracker and the predictor, updated together from each scan.
+
+    Parameters
+    ----------
+    known : KnownMap
+        The robot's map (updated in place).
+    prediction : {"tracked", "oracle", "none"}
+    world : object, optional
+        With ``moving_truth(t)``: needed for ``oracle``.
+    tracker : mapping, optional
+        The tracker's options.
+    min_speed, horizon, max_growth, min_travel : float
+        The tracked predictor's (:class:`~navlab.perception.prediction.TrackedPredictor`).
+    noise_std : float
+        The range noise, metres (the oracle's margin for a moving return).
+
+    Examples
+    --------
+    >>> from navlab.core.grid import GridMap
+    >>> from navlab.geometry.sweep import ray_disc_distance
+    >>> g = GridMap.from_occupancy(np.zeros((40, 40), bool), resolution=0.1)
+    >>> per = Perception(KnownMap(g))
+    >>> angles = np.linspace(-np.pi, np.pi, 360, endpoint=False)
+    >>> for k in range(20):
+    ...     r = ray_disc_distance((2.0, 1.0), angles, [(1.0 + 0.05 * k, 2.5)], [0.3])
+    ...     moving, changed = per.update(Scan((2.0, 1.0), 0.0, angles, r, 3.0), 0.1 * k)
+    >>> len(moving), int(per.known.observed.sum())     # tracked, and no trail left
+    (1, 0)
+    """
+
+    def __init__(self, known: KnownMap, *, prediction: str = "tracked", world: Any = None,
+                 tracker: Mapping[str, Any] | None = None, min_speed: float = 0.1,
+                 horizon: float = 3.0, max_growth: float = 0.3, min_travel: float = 0.5,
+                 noise_std: float = 0.0) -> None:
+        if prediction not in PREDICTIONS:
+            raise InvalidOption(f"prediction must be one of {', '.join(PREDICTIONS)}, "
+                                f"got {prediction!r}")
+        self.known = known
+        self.prediction = prediction
+        self.noise_std = float(noise_std)
+        self.tracker: Any = None
+        self.predictor: Any = None
+        if prediction == "tracked":
+            from navlab.perception.tracking import Tracker
+
+            self.tracker = Tracker(known.static, known.frame, **dict(tracker or {}))
+            self.predictor = TrackedPredictor(self.tracker, horizon=horizon,
+                                              min_speed=min_speed, max_growth=max_growth,
+                                              min_travel=min_travel)
+        elif prediction == "oracle":
+            if world is None or not hasattr(world, "moving_truth"):
+                raise InvalidOption("prediction 'oracle' needs a world with moving_truth(t)")
+            self.predictor = OraclePredictor(world)
+        self.moving = Moving.empty()
+
+    def _moving_beams(self, scan: Scan, moving: Moving) -> NDArray[np.bool_] | None:
+        """Which beams returned from a moving obstacle."""
+        if not len(moving):
+            return None
+        if self.tracker is not None:
+            return np.isin(self.tracker.beam_track, moving.ids)
+        pts = np.full((len(scan.ranges), 2), np.inf)
+        hit = scan.hits
+        pts[hit] = scan.points()
+        d = np.hypot(pts[:, None, 0] - moving.xy[None, :, 0], pts[:, None, 1] - moving.xy[None, :, 1])
+        tol = 2.0 * self.noise_std + 0.5 * self.known.frame.res
+        return hit & (d <= moving.radius[None, :] + tol).any(axis=1)
+
+    def update(self, scan: Scan, t: float) -> tuple[Moving, NDArray[np.int64]]:
+        """Take the scan taken at ``t``; returns the moving obstacles and the changed cells.
+
+        The changed cells are the known map's, rows ``(x, y, blocked)``.
+        """
+        if self.tracker is not None:
+            self.tracker.update(scan, t)
+        moving = self.predictor.predict(t) if self.predictor is not None else Moving.empty(t)
+        self.moving = moving
+        skip = self._moving_beams(scan, moving)
+        changed = self.known.integrate(scan, skip)
+        if len(moving):
+            cleared = self.known.clear_discs(moving.xy,
+                                             moving.radius + 0.5 * self.known.frame.res)
+            if len(cleared):
+                changed = _merge(changed, cleared)
+        return moving, changed
+
+
+def _merge(a: NDArray[np.int64], b: NDArray[np.int64]) -> NDArray[np.int64]:
+    """The changes of an update ``a`` then a clearing ``b``, as one update's.
+
+    ``b`` only clears cells that were blocked after ``a``: one that ``a`` had just
+    blocked is back as it was (no change); any other is a change of its own.
+    """
+    marked = {(x, y) for x, y, s in a.tolist() if s == 1}
+    undone = {(x, y) for x, y, _ in b.tolist()} & marked
+    keep_a = [r for r in a.tolist() if (r[0], r[1]) not in undone]
+    keep_b = [r for r in b.tolist() if (r[0], r[1]) not in undone]
+    return np.array(keep_a + keep_b, dtype=np.int64).reshape(-1, 3)

@@ -1,0 +1,244 @@
+r"""Where the moving obstacles will be: the predictions the controllers plan against.
+
+A :class:`Moving` holds ``k`` discs as seen at time ``t``: centre, velocity and radius,
+each predicted at **constant velocity** with a radius that **grows with the time
+ahead**, ``radius + growth * tau`` at ``tau`` seconds after ``t`` (the uncertainty of
+the prediction, as a disc; a linear bound, so that the controllers can check a curve
+against a moving disc in closed form). It is plain arrays, the same for every source:
+
+* :class:`TrackedPredictor`: from the :class:`~navlab.perception.tracking.Tracker`'s
+  confirmed tracks that move (the robot's own estimate: what a real robot has);
+* :class:`OraclePredictor`: from the truth of a world (any object with
+  ``moving_truth(t)``), for ablations (perfect knowledge against tracking): the true
+  centres and velocities, the true radii, no growth.
+
+Any object with ``predict(t) -> Moving`` is a predictor (:class:`Predictor`): a
+controller never knows which one the navigator holds.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+from typing import Any, Protocol
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navlab.core.errors import InvalidOption
+
+__all__ = ["PREDICTIONS", "Moving", "OraclePredictor", "Predictor", "TrackedPredictor"]
+
+#: The predictions a scenario may ask for (``perception.prediction``).
+PREDICTIONS = ("tracked", "oracle", "none")
+
+
+@dataclass(frozen=True, eq=False)
+class Moving:
+    """Moving obstacles predicted from time ``t`` at constant velocity.
+
+    ``len(moving)`` is the number of obstacles.
+
+    Attributes
+    ----------
+    t : float
+        Seconds: the time the positions are for.
+    ids : ndarray of int64, shape (k,)
+        Identities (a track's id; the obstacle's index from 1 for the oracle).
+    xy : ndarray of float64, shape (k, 2)
+        Centres at ``t``, metres.
+    v : ndarray of float64, shape (k, 2)
+        Velocities, m/s.
+    radius : ndarray of float64, shape (k,)
+        Radii at ``t``, metres.
+    growth : ndarray of float64, shape (k,)
+        m/s: the radius ``tau`` seconds ahead is ``radius + growth * tau``.
+
+    Examples
+    --------
+    >>> m = Moving(0.0, np.array([1]), np.array([[1.0, 2.0]]), np.array([[0.5, 0.0]]),
+    ...            np.array([0.3]), np.array([0.05]))
+    >>> xy, r = m.at(2.0)
+    >>> xy.tolist(), r.round(6).tolist()
+    ([[2.0, 2.0]], [0.4])
+    >>> len(Moving.empty(1.5)), Moving.empty(1.5).t
+    (0, 1.5)
+    """
+
+    t: float
+    ids: NDArray[np.int64]
+    xy: NDArray[np.float64]
+    v: NDArray[np.float64]
+    radius: NDArray[np.float64]
+    growth: NDArray[np.float64]
+
+    @classmethod
+    def empty(cls, t: float = 0.0) -> Moving:
+        """No moving obstacle."""
+        return cls(float(t), np.zeros(0, np.int64), np.zeros((0, 2)), np.zeros((0, 2)),
+                   np.zeros(0), np.zeros(0))
+
+    def __len__(self) -> int:
+        return int(self.ids.shape[0])
+
+    def replace(self, **changes: Any) -> Moving:
+        """A copy with some fields changed."""
+        return replace(self, **changes)
+
+    def at(self, tau: float) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """Centres ``(k, 2)`` and grown radii ``(k,)`` ``tau`` seconds after :attr:`t`."""
+        return self.xy + tau * self.v, self.radius + tau * self.growth
+
+    def to_list(self) -> list[dict[str, Any]]:
+        """One dict per obstacle (``id, x, y, vx, vy, radius, growth``), for JSON."""
+        return [{"id": int(i), "x": round(float(p[0]), 6), "y": round(float(p[1]), 6),
+                 "vx": round(float(u[0]), 6), "vy": round(float(u[1]), 6),
+                 "radius": round(float(r), 6), "growth": round(float(g), 6)}
+                for i, p, u, r, g in zip(self.ids, self.xy, self.v, self.radius, self.growth)]
+
+
+class Predictor(Protocol):
+    """Anything that predicts the moving obstacles at a time."""
+
+    def predict(self, t: float) -> Moving:  # pragma: no cover - a protocol
+        ...
+
+
+class TrackedPredictor:
+    """Predictions from a tracker's confirmed tracks that move.
+
+    Parameters
+    ----------
+    tracker : Tracker
+        Updated by its owner (the navigator) before each :meth:`predict`.
+    horizon : float, default 3.0
+        Seconds over which ``growth`` bounds the tracker's own two-sigma growth of the
+        predicted position (:meth:`Tracker.predict`): ``growth`` is the least slope
+        with ``radius + growth * tau >= grown radius`` at ``tau = horizon / 4, ..., horizon``.
+    min_speed : float, default 0.1
+        m/s. A track counts as moving when its speed is at least this and at least
+        twice the standard deviation of its speed estimate; slower ones (an unmapped
+        box, a person standing) are left to the known map.
+    max_growth : float, default 0.3
+        m/s, a cap on ``growth``: far ahead the prediction says little, and an
+        unbounded disc would block every way.
+    min_travel : float, default 0.5
+        Metres. A track counts as moving only once its centre is also this far (and
+        at least one and a half of its radii) from where it was first confirmed: an
+        unmapped box seen from a robot driving past seems to move as its visible
+        faces change, by a fraction of its size; it must stay in the known map, as a
+        wall. Once moving, a track stays moving while it lives (a person who stops is
+        still a person).
+
+    Examples
+    --------
+    >>> from navlab.core.grid import GridMap
+    >>> from navlab.perception.tracking import Tracker
+    >>> from navlab.robot.scan import Scan
+    >>> from navlab.geometry.sweep import ray_disc_distance
+    >>> grid = GridMap.from_occupancy(np.zeros((40, 40), bool), resolution=0.1)
+    >>> tracker = Tracker.from_grid(grid)
+    >>> angles = np.linspace(-np.pi, np.pi, 360, endpoint=False)
+    >>> predictor = TrackedPredictor(tracker)
+    >>> for k in range(30):
+    ...     r = ray_disc_distance((2.0, 1.0), angles, [(1.0 + 0.05 * k, 2.5)], [0.3])
+    ...     _ = tracker.update(Scan((2.0, 1.0), 0.0, angles, r, 3.0), 0.1 * k)
+    ...     m = predictor.predict(0.1 * k)
+    ...     if k in (5, 14, 29):
+    ...         print(k, m.ids.tolist(), (m.v.round(1) + 0.0).tolist(), (m.growth > 0).tolist())
+    5 [] [] []
+    14 [1] [[0.5, 0.0]] [True]
+    29 [1] [[0.5, 0.0]] [True]
+
+    At ``k = 5`` the track is confirmed but not yet 0.5 m from where it was.
+    """
+
+    def __init__(self, tracker: Any, *, horizon: float = 3.0, min_speed: float = 0.1,
+                 max_growth: float = 0.3, min_travel: float = 0.5) -> None:
+        for key, value in (("horizon", horizon), ("min_speed", min_speed),
+                           ("max_growth", max_growth), ("min_travel", min_travel)):
+            if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
+                raise InvalidOption(f"prediction option {key!r} must be a number >= 0, "
+                                    f"got {value!r}")
+        self.tracker = tracker
+        self.horizon = float(horizon)
+        self.min_speed = float(min_speed)
+        self.max_growth = float(max_growth)
+        self.min_travel = float(min_travel)
+        self._first: dict[int, tuple[float, float]] = {}   # id -> where first confirmed
+        self._moving: set[int] = set()                       # ids found moving
+
+    def moving_tracks(self) -> list[Any]:
+        """The tracker's confirmed tracks that count as moving (see the parameters)."""
+        out = []
+        live = set()
+        for tr in self.tracker.tracks:
+            if not tr.confirmed:
+                continue
+            live.add(tr.id)
+            x0, y0 = self._first.setdefault(tr.id, (tr.x, tr.y))
+            if tr.id in self._moving:
+                out.append(tr)
+                continue
+            s = tr.speed
+            if s < self.min_speed:
+                continue
+            if math.hypot(tr.x - x0, tr.y - y0) < max(self.min_travel, 1.5 * tr.radius):
+                continue
+            # the variance of the speed along the velocity
+            ux, uy = tr.vx / s, tr.vy / s
+            c = tr.cov
+            var = ux * ux * c[2, 2] + 2.0 * ux * uy * c[2, 3] + uy * uy * c[3, 3]
+            if s >= 2.0 * math.sqrt(max(var, 0.0)):
+                self._moving.add(tr.id)
+                out.append(tr)
+        for gone in set(self._first) - live:     # tracks deleted since
+            self._first.pop(gone)
+            self._moving.discard(gone)
+        return out
+
+    def predict(self, t: float) -> Moving:
+        """The moving tracks, carried from the tracker's last update to ``t``."""
+        tracks = self.moving_tracks()
+        if not tracks:
+            return Moving.empty(t)
+        k = len(tracks)
+        ids = np.empty(k, np.int64)
+        xy = np.empty((k, 2))
+        v = np.empty((k, 2))
+        rad = np.empty(k)
+        growth = np.empty(k)
+        taus = self.horizon * np.array([0.25, 0.5, 0.75, 1.0])
+        for n, tr in enumerate(tracks):
+            lag = max(float(t) - tr.t, 0.0)
+            x0, y0, r0 = self.tracker.predict(tr, lag)
+            ids[n] = tr.id
+            xy[n] = x0, y0
+            v[n] = tr.vx, tr.vy
+            rad[n] = r0
+            g = 0.0
+            if self.horizon > 0:
+                for tau in taus:
+                    g = max(g, (self.tracker.predict(tr, lag + tau)[2] - r0) / tau)
+            growth[n] = min(g, self.max_growth)
+        return Moving(float(t), ids, xy, v, rad, growth)
+
+
+class OraclePredictor:
+    """The truth: every moving obstacle's true centre, velocity and radius at ``t``.
+
+    ``world`` is any object with ``moving_truth(t) -> (centres (k, 2), velocities
+    (k, 2), radii (k,))`` (the simulator's :class:`~navlab.sim.world.World`).
+    """
+
+    def __init__(self, world: Any) -> None:
+        self.world = world
+
+    def predict(self, t: float) -> Moving:
+        """The true moving obstacles at ``t``, predicted at their present velocity."""
+        xy, v, rad = self.world.moving_truth(float(t))
+        k = len(rad)
+        return Moving(float(t), np.arange(1, k + 1, dtype=np.int64),
+                      np.asarray(xy, np.float64).reshape(k, 2),
+                      np.asarray(v, np.float64).reshape(k, 2),
+                      np.asarray(rad, np.float64).reshape(k), np.zeros(k))
