@@ -40,7 +40,13 @@ def test_the_new_scenarios_are_built_in():
     assert set(REACTIVE) <= set(registry.names())
 
 
-@pytest.mark.parametrize("scenario", builtin_names())
+#: The built-in scenarios with people (issue 26): what they promise (give way, pass,
+#: wait at the door) is for the controllers that predict moving obstacles, and is
+#: tested with them; tests/sim/test_moving_scenarios.py checks that they are fair.
+WITH_PEOPLE = {"crossing-timed", "head-on", "overtake", "doorway", "crowd", "small-robot"}
+
+
+@pytest.mark.parametrize("scenario", [s for s in builtin_names() if s not in WITH_PEOPLE])
 def test_every_controller_alone_on_every_built_in_scenario(scenario):
     base = load_scenario(scenario)
     for name in registry.names():

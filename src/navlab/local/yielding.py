@@ -108,7 +108,7 @@ def first_meeting(robot: RobotSpec, state: State, cmd: Command, moving: Moving, 
     speed = max(math.hypot(cmd.vx, cmd.vy) if robot.holonomic else abs(cmd.v),
                 math.hypot(state.vx, state.vy) if robot.holonomic else abs(state.v))
     horizon = hold + speed / max(robot.max_accel, 1e-9) + buffer
-    n = max(int(math.ceil(horizon / step)), 1)
+    n = max(math.ceil(horizon / step), 1)
     times = np.linspace(0.0, horizon, n + 1)
     p = _motion(robot, state, cmd, dt, hold, times)                        # (n, 2)
     centres = moving.xy[None, :, :] + times[:, None, None] * moving.v[None, :, :]

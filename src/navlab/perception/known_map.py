@@ -206,10 +206,10 @@ class KnownMap:
         out = []
         h, w = self.observed.shape
         for (cx, cy), r in zip(pts.tolist(), rad.tolist(), strict=True):
-            i0 = max(int(math.floor((cx - r - f.ox) / f.res)), 0)
-            i1 = min(int(math.floor((cx + r - f.ox) / f.res)), w - 1)
-            b0 = max(int(math.floor((cy - r - f.oy) / f.res)), 0)   # rows from the bottom
-            b1 = min(int(math.floor((cy + r - f.oy) / f.res)), h - 1)
+            i0 = max(math.floor((cx - r - f.ox) / f.res), 0)
+            i1 = min(math.floor((cx + r - f.ox) / f.res), w - 1)
+            b0 = max(math.floor((cy - r - f.oy) / f.res), 0)   # rows from the bottom
+            b1 = min(math.floor((cy + r - f.oy) / f.res), h - 1)
             if i0 > i1 or b0 > b1:
                 continue
             ii = np.arange(i0, i1 + 1)

@@ -98,7 +98,8 @@ class Perception:
         pts = np.full((len(scan.ranges), 2), np.inf)
         hit = scan.hits
         pts[hit] = scan.points()
-        d = np.hypot(pts[:, None, 0] - moving.xy[None, :, 0], pts[:, None, 1] - moving.xy[None, :, 1])
+        d = np.hypot(pts[:, None, 0] - moving.xy[None, :, 0],
+                     pts[:, None, 1] - moving.xy[None, :, 1])
         tol = 2.0 * self.noise_std + 0.5 * self.known.frame.res
         return hit & (d <= moving.radius[None, :] + tol).any(axis=1)
 

@@ -94,13 +94,15 @@ class Moving:
         return [{"id": int(i), "x": round(float(p[0]), 6), "y": round(float(p[1]), 6),
                  "vx": round(float(u[0]), 6), "vy": round(float(u[1]), 6),
                  "radius": round(float(r), 6), "growth": round(float(g), 6)}
-                for i, p, u, r, g in zip(self.ids, self.xy, self.v, self.radius, self.growth)]
+                for i, p, u, r, g in zip(self.ids, self.xy, self.v, self.radius, self.growth,
+                                         strict=True)]
 
 
 class Predictor(Protocol):
     """Anything that predicts the moving obstacles at a time."""
 
     def predict(self, t: float) -> Moving:  # pragma: no cover - a protocol
+        """The moving obstacles at ``t`` (s)."""
         ...
 
 
@@ -124,7 +126,7 @@ class TrackedPredictor:
         unbounded disc would block every way.
     min_travel : float, default 0.5
         Metres. A track counts as moving only once its centre is also this far (and
-        at least one and a half of its radii) from where it was first confirmed: an
+        at least one and a half of its radii) from where it was born: an
         unmapped box seen from a robot driving past seems to move as its visible
         faces change, by a fraction of its size; it must stay in the known map, as a
         wall. Once moving, a track stays moving while it lives (a person who stops is
@@ -165,7 +167,6 @@ class TrackedPredictor:
         self.min_speed = float(min_speed)
         self.max_growth = float(max_growth)
         self.min_travel = float(min_travel)
-        self._first: dict[int, tuple[float, float]] = {}   # id -> where first confirmed
         self._moving: set[int] = set()                       # ids found moving
 
     def moving_tracks(self) -> list[Any]:
@@ -176,7 +177,7 @@ class TrackedPredictor:
             if not tr.confirmed:
                 continue
             live.add(tr.id)
-            x0, y0 = self._first.setdefault(tr.id, (tr.x, tr.y))
+            x0, y0 = tr.origin
             if tr.id in self._moving:
                 out.append(tr)
                 continue
@@ -192,9 +193,7 @@ class TrackedPredictor:
             if s >= 2.0 * math.sqrt(max(var, 0.0)):
                 self._moving.add(tr.id)
                 out.append(tr)
-        for gone in set(self._first) - live:     # tracks deleted since
-            self._first.pop(gone)
-            self._moving.discard(gone)
+        self._moving &= live                     # tracks deleted since are forgotten
         return out
 
     def predict(self, t: float) -> Moving:
@@ -208,7 +207,7 @@ class TrackedPredictor:
         v = np.empty((k, 2))
         rad = np.empty(k)
         growth = np.empty(k)
-        taus = self.horizon * np.array([0.25, 0.5, 0.75, 1.0])
+        q2 = float(self.tracker.params["accel_std"]) ** 2
         for n, tr in enumerate(tracks):
             lag = max(float(t) - tr.t, 0.0)
             x0, y0, r0 = self.tracker.predict(tr, lag)
@@ -218,10 +217,33 @@ class TrackedPredictor:
             rad[n] = r0
             g = 0.0
             if self.horizon > 0:
-                for tau in taus:
-                    g = max(g, (self.tracker.predict(tr, lag + tau)[2] - r0) / tau)
-            growth[n] = min(g, self.max_growth)
+                # the tracker's two-sigma radius at lag + tau, for many tau at once
+                taus = lag + self.horizon * _TAUS
+                sig = _sigma_max_at(np.asarray(tr.cov, dtype=np.float64), taus, q2)
+                grown = tr.radius + 2.0 * sig
+                g = float(np.max((grown - r0) / (self.horizon * _TAUS)))
+            growth[n] = min(max(g, 0.0), self.max_growth)
         return Moving(float(t), ids, xy, v, rad, growth)
+
+
+#: fractions of the horizon at which the growth bounds the two-sigma radius
+_TAUS = np.concatenate([np.geomspace(1.0 / 64.0, 1.0 / 8.0, 4), np.linspace(0.25, 1.0, 4)])
+
+
+def _sigma_max_at(cov: NDArray[np.float64], taus: NDArray[np.float64],
+                  q2: float) -> NDArray[np.float64]:
+    """The larger standard deviation of the position ``tau`` seconds on (each ``taus``).
+
+    Constant velocity with a white acceleration of variance ``q2`` held over the
+    interval: the position block of ``F P F' + Q`` in closed form.
+    """
+    tau = taus
+    q = 0.25 * tau ** 4 * q2
+    pxx = cov[0, 0] + tau * (cov[0, 2] + cov[2, 0]) + tau * tau * cov[2, 2] + q
+    pyy = cov[1, 1] + tau * (cov[1, 3] + cov[3, 1]) + tau * tau * cov[3, 3] + q
+    pxy = cov[0, 1] + tau * (cov[0, 3] + cov[2, 1]) + tau * tau * cov[2, 3]
+    lam = 0.5 * (pxx + pyy) + np.sqrt(0.25 * (pxx - pyy) ** 2 + pxy * pxy)
+    return np.sqrt(np.maximum(lam, 0.0))
 
 
 class OraclePredictor:

@@ -233,6 +233,8 @@ class Track:
         Scans since the last hit (misses and scans in which it was hidden).
     t : float
         The time of the estimate, seconds (the last update's).
+    origin : (float, float)
+        Where it was born (the first measured centre), metres.
 
     Examples
     --------
@@ -254,6 +256,7 @@ class Track:
     confirmed: bool
     unseen: int
     t: float
+    origin: tuple[float, float] = (math.nan, math.nan)
 
     @property
     def speed(self) -> float:
@@ -387,6 +390,7 @@ class Tracker:
         self._rad = np.zeros(0)
         self._nrad = np.zeros(0, dtype=np.int64)
         self._conf = np.zeros(0, dtype=bool)
+        self._origin = np.zeros((0, 2))
         self._t: float | None = None
         self._beam_track = np.zeros(0, dtype=np.int64)
 
@@ -762,7 +766,7 @@ class Tracker:
 
     def _keep(self, mask: NDArray[np.bool_]) -> None:
         for name in ("_x", "_p", "_id", "_hits", "_miss", "_unseen", "_born", "_rad", "_nrad",
-                     "_conf"):
+                     "_conf", "_origin"):
             setattr(self, name, getattr(self, name)[mask])
 
     def _birth(self, meas: _Meas, i: NDArray[np.int64], t: float) -> None:
@@ -789,6 +793,7 @@ class Tracker:
         self._rad = np.concatenate([self._rad, meas.radius[i]])
         self._nrad = np.concatenate([self._nrad, np.ones(k, dtype=np.int64)])
         self._conf = np.concatenate([self._conf, conf])
+        self._origin = np.concatenate([self._origin, meas.centre[i]])
 
     # --------------------------------------------------------------- reading
     def _snapshot(self, confirmed_only: bool) -> list[Track]:
@@ -798,7 +803,8 @@ class Tracker:
         return [Track(int(self._id[k]), x[k][0], x[k][1], x[k][2], x[k][3],
                       float(self._rad[k]), self._p[k].copy(), int(self._hits[k]),
                       int(self._miss[k]), t - float(self._born[k]), bool(self._conf[k]),
-                      int(self._unseen[k]), t)
+                      int(self._unseen[k]), t,
+                      (float(self._origin[k, 0]), float(self._origin[k, 1])))
                 for k in ks]
 
     @property
