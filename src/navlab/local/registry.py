@@ -21,7 +21,8 @@ __all__ = ["get", "make", "names", "register"]
 _REGISTRY: dict[str, type[Controller]] = {}
 _BUILTIN = ("navlab.local.dwa.planner", "navlab.local.pure_pursuit", "navlab.local.bug",
             "navlab.local.vfh", "navlab.local.nd",
-            "navlab.local.potential")
+            "navlab.local.potential", "navlab.local.velocity.vo",
+            "navlab.local.velocity.orca")
 _LOADED: list[bool] = []
 
 
