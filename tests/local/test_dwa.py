@@ -219,7 +219,8 @@ def test_score_window_matches_the_critics_one_by_one():
 
     w = np.array([1.0, 0.5, 0.3, 1.0])
     sc = score_window(cands, ev, False, st_.x, st_.y, st_.theta, 0.1, 0.6, 0.8, 3.0, 0,
-                      2.5, 2.0, 0.6, 1.5, 0.1, w, np.zeros(0), np.zeros(0), 0.0, 1.8)
+                      2.5, 2.0, 0.6, 1.5, 0.1, w, np.zeros(0), np.zeros(0), 0.0, 1.8,
+                      np.zeros(0), 0.0)
     for i, (v, om, _) in enumerate(cands):
         dist = ev[i, 0]
         stop = robot.stopping_distance(v, om)

@@ -427,6 +427,510 @@ def evaluate(cands: Any, holonomic: bool, x: float, y: float, th: float, horizon
     return out
 
 
+# ------------------------------------------------------------ moving obstacles
+# A moving obstacle is a disc predicted at constant velocity with a radius growing
+# linearly with the time ahead: centre q + t u, radius r + g t (r here is the sum of
+# the robot's clearance radius and the obstacle's own). A trajectory p(t) is in
+# contact with it when the gap f(t) = |p(t) - q - t u| - r - g t is <= 0.
+#
+# The trajectory is sampled at knots (exact points); between two knots t_a, t_b it is
+# its chord, traversed linearly in time, within e = K (t_b - t_a)^2 / 8 of the true
+# point at every instant (the interpolation error of a curve with |p''| <= K). The
+# mover is linear, so on the chord the relative position is affine in time and the
+# chord's gap fc is convex: |affine| minus linear. The true gap lies in fc +- e, and
+# both the first root of fc = +e (a lower bound on the contact: "inflated") and of
+# fc = -e (an upper bound, when it exists: "deflated") are quadratics. A bracket of
+# width w shrinks to about K w^2 / (4 |f'|) when re-sampled at its ends: the contact
+# converges quadratically. A straight line has K = 0: one quadratic is exact.
+
+#: Knots per horizon of the space-time check (the held curve is its chords between
+#: them, within |v omega| (horizon / _KNOTS)^2 / 8: 7 mm at 0.6 m/s, 1.5 rad/s, 3 s).
+_KNOTS = 12
+#: Bracketing rounds of :func:`_resolve` before it answers its lower bound.
+_RESOLVE_ITERS = 200
+#: How many candidates :func:`select_window` checks one by one (best first) before it
+#: checks all that are left at once.
+_LAZY = 24
+#: Columns of a prepared mover row (:func:`prepare_movers`).
+MOVER_COLUMNS = ("qx", "qy", "ux", "uy", "r", "g", "speed", "index")
+
+
+@njit(cache=True, nogil=True)
+def _point(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: float,
+           ts: float, t: float) -> tuple[float, float]:  # pragma: no cover - compiled
+    """The centre at time ``t`` of a held-then-braked curve.
+
+    The velocity ``(v, w)`` from ``(x, y)`` heading ``(ch, sh)`` (cosine, sine) is held
+    for ``dt`` seconds, then both fall linearly to 0 in ``ts`` seconds (the braking of
+    :func:`navlab.local.dwa.window.brake`): the robot stays on its curve, at the point
+    the held motion reaches at ``tau = dt + s - s^2 / (2 ts)``, ``s = t - dt`` (``dt =
+    inf``: held throughout). The point is the chord ``v tau sinc(w tau / 2)`` at
+    ``h + w tau / 2`` (no cancellation at small ``w``).
+    """
+    tau = t
+    if t > dt:
+        s = t - dt
+        tau = dt + 0.5 * ts if s >= ts else dt + s - 0.5 * s * s / ts
+    a = 0.5 * w * tau
+    if a == 0.0:
+        ca = 1.0
+        sa = 0.0
+        sinc = 1.0
+    else:
+        sa = math.sin(a)
+        ca = math.cos(a)
+        sinc = sa / a
+    ln = v * tau * sinc
+    return x + ln * (ch * ca - sh * sa), y + ln * (sh * ca + ch * sa)
+
+
+@njit(cache=True, nogil=True)
+def _chord_root(dx: float, dy: float, wx: float, wy: float, r: float, g: float,
+                span: float) -> float:  # pragma: no cover - compiled
+    """The first ``s`` in ``[0, span]`` with ``|d + s w| <= r + g s``, else -1.
+
+    Squared (``r >= 0``): ``A s^2 + 2 B s + C <= 0`` with ``A = |w|^2 - g^2``,
+    ``B = d . w - g r``, ``C = |d|^2 - r^2``; for ``C > 0`` the smallest non-negative
+    root is ``C / (-B + sqrt(B^2 - A C))`` whatever the sign of ``A`` (none when that
+    denominator is not positive).
+    """
+    if r <= 0.0:
+        return -1.0
+    c = dx * dx + dy * dy - r * r
+    if c <= 0.0:
+        return 0.0
+    a = wx * wx + wy * wy - g * g
+    b = dx * wx + dy * wy - g * r
+    disc = b * b - a * c
+    if disc < 0.0:
+        return -1.0
+    den = math.sqrt(disc) - b
+    if den <= 0.0:
+        return -1.0
+    s = c / den
+    return s if s <= span else -1.0
+
+
+@njit(cache=True, nogil=True)
+def _chord_min(dx: float, dy: float, wx: float, wy: float, r: float, g: float,
+               span: float) -> float:  # pragma: no cover - compiled
+    """``min |d + s w| - r - g s`` over ``s`` in ``[0, span]`` (a convex function).
+
+    Where the derivative ``(a s + b) / |d + s w| - g`` vanishes: ``a s + b = g sqrt((a c
+    - b^2) / (a - g^2))`` (``a = |w|^2``, ``b = d . w``, ``c = |d|^2``); at ``span``
+    when ``a <= g^2`` (the gap never grows).
+    """
+    a = wx * wx + wy * wy
+    if a <= g * g:
+        s = span if g > 0.0 else 0.0
+    else:
+        b = dx * wx + dy * wy
+        q = max(a * (dx * dx + dy * dy) - b * b, 0.0)
+        s = (g * math.sqrt(q / (a - g * g)) - b) / a
+        s = min(max(s, 0.0), span)
+    ex = dx + s * wx
+    ey = dy + s * wy
+    return math.sqrt(ex * ex + ey * ey) - r - g * s
+
+
+@njit(cache=True, nogil=True)
+def _resolve(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: float,
+             ts: float, qx: float, qy: float, ux: float, uy: float, r: float, g: float,
+             k2: float, a: float, b: float, pbx: float, pby: float,
+             tol: float) -> float:  # pragma: no cover - compiled
+    """The first contact in ``[a, b]`` with one mover, to ``tol`` seconds; inf if none.
+
+    ``a`` is a lower bound (no contact before it), ``(pbx, pby)`` the point at ``b``.
+    Each round samples the curve at both
+    ends of the interval and takes its chord (``k2`` bounds ``|p''|``): no root of the
+    inflated chord gap means no contact there; a root of the deflated one brackets the
+    contact, and the bracket is re-sampled; neither (a graze within the chord's error)
+    moves ``a`` up to the inflated root and halves the interval. The answer is never
+    after the true contact (a touch within the tolerance counts).
+    """
+    pax, pay = _point(x, y, ch, sh, v, w, dt, ts, a)
+    end = b
+    certain = False
+    for _ in range(_RESOLVE_ITERS):
+        span = b - a
+        dax = pax - qx - ux * a
+        day = pay - qy - uy * a
+        dbx = pbx - qx - ux * b
+        dby = pby - qy - uy * b
+        ra = r + g * a
+        e = 0.0
+        wx = 0.0
+        wy = 0.0
+        if span <= tol:
+            # below the tolerance: the ends decide
+            if math.sqrt(dbx * dbx + dby * dby) <= r + g * b or math.sqrt(
+                    dax * dax + day * day) <= ra:
+                return a
+            s_lo = -1.0
+        else:
+            e = 0.125 * k2 * span * span
+            wx = (dbx - dax) / span
+            wy = (dby - day) / span
+            s_lo = _chord_root(dax, day, wx, wy, ra + e, g, span)
+        if s_lo < 0.0:  # free on [a, b]
+            if b >= end:
+                return end if certain else np.inf
+            a, pax, pay = b, pbx, pby
+            b = min(end, a + 2.0 * span)
+            pbx, pby = _point(x, y, ch, sh, v, w, dt, ts, b)
+            continue
+        s_hi = _chord_root(dax, day, wx, wy, ra - e, g, span)
+        lo = a + s_lo
+        if s_hi >= 0.0:  # a contact in [a + s_lo, a + s_hi]
+            hi = a + s_hi
+            if hi - lo <= tol:
+                return lo
+            certain = True
+            end = hi
+            b = hi
+            pbx, pby = _point(x, y, ch, sh, v, w, dt, ts, b)
+        else:  # a graze within the chord's error: closer, and a shorter chord
+            b = lo + 0.5 * (b - lo)
+            if b - lo <= tol:
+                return lo
+            pbx, pby = _point(x, y, ch, sh, v, w, dt, ts, b)
+        if s_lo > 0.0:
+            a = lo
+            pax, pay = _point(x, y, ch, sh, v, w, dt, ts, a)
+    return a
+
+
+@njit(cache=True, nogil=True)
+def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: float,
+             ts: float, tk: Any, px: Any, py: Any, m: int, k2: float, mv: Any, tol: float,
+             cap: float) -> tuple[float, float]:  # pragma: no cover - compiled
+    """A trajectory against every mover: its first contact and its least gap.
+
+    The trajectory is :func:`_point`'s, sampled at the knots ``tk[:m + 1]`` (``tk[0] =
+    0``) at ``px, py``, with ``|p''| <= k2``; ``mv`` rows as :func:`prepare_movers`'s.
+    Returns ``(t, gap)``: the first contact within ``tk[m]`` (``inf``: none), exact to
+    ``tol``, and the least gap over the trajectory capped at ``cap`` (0 with a contact;
+    pass ``cap = 0`` when it is not wanted), the chords' (within their error ``k2
+    span^2 / 8``).
+
+    The true gap on a chord ``[t_a, t_b]`` is at least ``(f_a + f_b - L span) / 2``
+    (``L = |v| + |u| + g`` bounds its rate; ``f`` the gaps at the knots), and before
+    ``f_0 / L`` it is positive: the contacts are looked for first, closer only where
+    that bound is not positive, then (without a contact) the gap, closer only where
+    the bound is below the least gap so far. A disc that the robot is already in
+    blocks only motions that close in on its centre: contact at 0 if the candidate
+    closes in, else it is ignored (its gap is 0).
+    """
+    best = np.inf
+    gap = cap
+    vx0 = v * ch
+    vy0 = v * sh
+    av = abs(v)
+    step = tk[1]  # the knots are uniform
+    k = mv.shape[0]
+    for sweep in range(2):
+        if sweep == 1 and (best < np.inf or gap <= 0.0):
+            break
+        for i in range(k):
+            qx = mv[i, 0]
+            qy = mv[i, 1]
+            ux = mv[i, 2]
+            uy = mv[i, 3]
+            r = mv[i, 4]
+            g = mv[i, 5]
+            dax = px[0] - qx
+            day = py[0] - qy
+            fa = math.sqrt(dax * dax + day * day) - r
+            if fa <= 0.0:
+                if sweep == 0 and dax * (vx0 - ux) + day * (vy0 - uy) < 0.0:
+                    return 0.0, 0.0
+                gap = 0.0
+                continue
+            lip = av + mv[i, 6] + g
+            # no contact (sweep 0), no gap below the least so far (1) before t0
+            thr = 0.0 if sweep == 0 else gap
+            j0 = min(int((fa - thr) / (lip * step)), m) if lip > 0.0 else m
+            if j0 > 0:
+                ta = tk[j0]
+                dax = px[j0] - qx - ux * ta
+                day = py[j0] - qy - uy * ta
+                fa = math.sqrt(dax * dax + day * day) - r - g * ta
+            if sweep == 0:
+                gap = min(gap, fa)
+            for j in range(j0, m):
+                ta = tk[j]
+                if ta >= best:
+                    break
+                tb = tk[j + 1]
+                span = tb - ta
+                dbx = px[j + 1] - qx - ux * tb
+                dby = py[j + 1] - qy - uy * tb
+                fb = math.sqrt(dbx * dbx + dby * dby) - r - g * tb
+                if sweep == 0:
+                    gap = min(gap, fb)  # an upper bound on the gap, for the second sweep
+                if fa + fb - lip * span < 2.0 * thr:
+                    wx = (dbx - dax) / span
+                    wy = (dby - day) / span
+                    ra = r + g * ta
+                    if sweep == 0:
+                        e = 0.125 * k2 * span * span
+                        s = _chord_root(dax, day, wx, wy, ra + e, g, span)
+                        if s >= 0.0:
+                            t = _resolve(x, y, ch, sh, v, w, dt, ts, qx, qy, ux, uy, r, g,
+                                         k2, ta + s, tb, px[j + 1], py[j + 1], tol)
+                            if t < np.inf:
+                                best = min(best, t)
+                                break
+                    else:
+                        fm = _chord_min(dax, day, wx, wy, ra, g, span)
+                        if fm < gap:
+                            gap = max(fm, 0.0)
+                            thr = gap
+                dax = dbx
+                day = dby
+                fa = fb
+    if best < np.inf:
+        return best, 0.0
+    return best, max(gap, 0.0)
+
+
+@njit(cache=True, nogil=True)
+def _motion(cands: Any, c: int, holonomic: bool, cs: float,
+            sn: float) -> tuple[float, float, float, float]:  # pragma: no cover - compiled
+    """Candidate ``c`` as ``(v, w, ch, sh)``: signed speed, turn rate, heading's cos, sin.
+
+    A holonomic robot's centre moves straight along its velocity (its turn rate only
+    turns the scanner).
+    """
+    if holonomic:
+        vx = cands[c, 0]
+        vy = cands[c, 1]
+        sp = math.sqrt(vx * vx + vy * vy)
+        if sp > 0.0:
+            return sp, 0.0, vx / sp, vy / sp
+        return 0.0, 0.0, cs, sn
+    return cands[c, 0], cands[c, 1], cs, sn
+
+
+@njit(cache=True, nogil=True)
+def prepare_movers(x: float, y: float, xy: Any, vel: Any, radius: Any, growth: Any,
+                   lag: float, clearance: float, s_max: float, horizon: float,
+                   cap: float) -> Any:  # pragma: no cover - compiled
+    """The moving obstacles that can matter this step, nearest first: ``(k, 8)`` rows.
+
+    Each row is ``qx, qy, ux, uy, r, g, speed, index`` (:data:`MOVER_COLUMNS`): the
+    centre ``lag`` seconds after the prediction's time, velocity, the combined radius
+    (the obstacle's, grown over the lag, plus the robot's ``clearance``), the growth,
+    the speed and the obstacle's index in the prediction. An obstacle is dropped when
+    no motion from ``(x, y)`` at up to ``s_max`` m/s can come within ``cap`` of it
+    within ``horizon``: the least of ``|D - t u| - r - cap - (g + s_max) t`` is positive
+    (a convex function of ``t``: :func:`_chord_min`).
+    """
+    k = xy.shape[0]
+    rows = np.empty((k, 8))
+    key = np.empty(k)
+    n = 0
+    up = max(lag, 0.0)
+    for i in range(k):
+        qx = xy[i, 0] + lag * vel[i, 0]
+        qy = xy[i, 1] + lag * vel[i, 1]
+        r = radius[i] + growth[i] * up + clearance
+        g = growth[i]
+        dx = x - qx
+        dy = y - qy
+        if _chord_min(dx, dy, -vel[i, 0], -vel[i, 1], r + cap, g + s_max, horizon) > 0.0:
+            continue
+        rows[n, 0] = qx
+        rows[n, 1] = qy
+        rows[n, 2] = vel[i, 0]
+        rows[n, 3] = vel[i, 1]
+        rows[n, 4] = r
+        rows[n, 5] = g
+        rows[n, 6] = math.sqrt(vel[i, 0] ** 2 + vel[i, 1] ** 2)
+        rows[n, 7] = i
+        key[n] = math.sqrt(dx * dx + dy * dy) - r
+        n += 1
+    order = np.argsort(key[:n])
+    return rows[:n][order]
+
+
+@njit(cache=True, nogil=True)
+def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
+                  horizon: float, mv: Any, cap: float,
+                  tol: float) -> Any:  # pragma: no cover - compiled
+    """Every candidate's held curve against the movers: ``(n, 2)`` of ``(t, gap)``.
+
+    ``t`` is the first contact within ``horizon`` seconds (``inf``: none), exact to
+    ``tol``; ``gap`` the least space-time gap over the curve, capped at ``cap`` (0 with
+    a contact). The curve is sampled at :data:`_KNOTS` + 1 knots, by rotation (one
+    sine and cosine per candidate), and bounded by ``|p''| = |v omega|``.
+    """
+    n = cands.shape[0]
+    out = np.empty((n, 2))
+    if mv.shape[0] == 0:
+        for c in range(n):
+            out[c, 0] = np.inf
+            out[c, 1] = cap
+        return out
+    m = _KNOTS
+    tk = np.empty(m + 1)
+    for j in range(m + 1):
+        tk[j] = horizon * j / m
+    px = np.empty(m + 1)
+    py = np.empty(m + 1)
+    cs = math.cos(th)
+    sn = math.sin(th)
+    for c in range(n):
+        v, w, ch, sh = _motion(cands, c, holonomic, cs, sn)
+        # knots: the chord v t sinc(a) at h + a, a = w t / 2, turned on by d per knot
+        d = 0.5 * w * horizon / m
+        cd = math.cos(d)
+        sd = math.sin(d)
+        ca = 1.0
+        sa = 0.0
+        px[0] = x
+        py[0] = y
+        for j in range(1, m + 1):
+            ca, sa = ca * cd - sa * sd, sa * cd + ca * sd
+            a = j * d
+            ln = v * tk[j] * (sa / a if a != 0.0 else 1.0)
+            px[j] = x + ln * (ch * ca - sh * sa)
+            py[j] = y + ln * (sh * ca + ch * sa)
+        t, gap = _contact(x, y, ch, sh, v, w, np.inf, 0.0, tk, px, py, m, abs(v * w), mv,
+                          tol, cap)
+        out[c, 0] = t
+        out[c, 1] = gap
+    return out
+
+
+@njit(cache=True, nogil=True)
+def brake_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: float,
+                  dt: float, horizon: float, max_accel: float, max_alpha: float, mv: Any,
+                  tol: float, whole: bool) -> float:  # pragma: no cover - compiled
+    """The first contact of candidate ``c`` held for ``dt`` then braked to a stop.
+
+    Braking as :func:`score_window` has it (speed and turn rate to 0 together in
+    ``ts = max(|v| / max_accel, |omega| / max_alpha)``, on the same curve). Looked for
+    until the stop (or ``horizon``, if sooner); with ``whole``, until ``horizon`` (the
+    robot standing still after the stop). ``inf``: none.
+    """
+    if mv.shape[0] == 0:
+        return np.inf
+    cs = math.cos(th)
+    sn = math.sin(th)
+    v, w, ch, sh = _motion(cands, c, holonomic, cs, sn)
+    av = abs(v)
+    ts = max(av / max_accel, abs(w) / max_alpha)
+    t_end = horizon if whole else min(dt + ts, horizon)
+    if t_end <= 0.0:
+        return np.inf
+    m = max(1, math.ceil(t_end * _KNOTS / horizon - 1e-9))
+    tk = np.empty(m + 1)
+    px = np.empty(m + 1)
+    py = np.empty(m + 1)
+    for j in range(m + 1):
+        tk[j] = t_end * j / m
+        px[j], py[j] = _point(x, y, ch, sh, v, w, dt, ts, tk[j])
+    k2 = av * abs(w) + (av / ts if ts > 0.0 else 0.0)
+    return _contact(x, y, ch, sh, v, w, dt, ts, tk, px, py, m, k2, mv, tol, 0.0)[0]
+
+
+_WHOLE = True
+
+
+@njit(cache=True, nogil=True)
+def _argmax(a: Any, skip: Any) -> int:  # pragma: no cover - compiled
+    """The first index of the largest finite-or-inf ``a`` not ``skip``ped; -1 if none > -inf."""
+    best = -1
+    top = -np.inf
+    for c in range(a.shape[0]):
+        if a[c] > top and not skip[c]:
+            top = a[c]
+            best = c
+    return best
+
+
+@njit(cache=True, nogil=True)
+def select_window(cands: Any, ev: Any, sc: Any, mvr: Any, holonomic: bool, x: float,
+                  y: float, th: float, dt: float, horizon: float, max_accel: float,
+                  max_alpha: float, mv: Any, tol: float,
+                  full: bool) -> tuple[int, int]:  # pragma: no cover - compiled
+    """Admissibility in time, and the choice: ``(best, status)``.
+
+    ``sc`` is :func:`score_window`'s (column 0 static admissibility, 5 the score, 7 the
+    score without the moving critic), ``mvr`` :func:`moving_curves`' widened to 4
+    columns; both are completed in place. A candidate stays admissible if, held for
+    ``dt`` and braked, it touches no mover before it stops (:func:`brake_contact`,
+    written to ``mvr[:, 2]``; ``nan`` where not looked at). The best admissible
+    candidate is found best score first, ``_LAZY`` at a time (all of them with
+    ``full``): the same choice as checking all. ``status``: 0 the static DWA's choice,
+    1 another one (it yielded to a mover), 2 nothing admissible but some candidates
+    admissible for the static obstacles: among those, the one whose escape time
+    (``mvr[:, 3]``) is longest, ties by score, where the escape time is the later of its
+    braked trajectory's first contact within the horizon (stopped after braking) and
+    its held curve's first contact with anything; 3 nothing admissible at all
+    (``best = -1``).
+    """
+    n = cands.shape[0]
+    for c in range(n):
+        mvr[c, 2] = np.nan
+        mvr[c, 3] = np.nan
+    never = np.zeros(n, dtype=np.bool_)
+    static_best = _argmax(sc[:, 7], never)
+    if mv.shape[0] == 0:
+        best = _argmax(sc[:, 5], never)
+        return best, 0 if best >= 0 else 3
+    raw = sc[:, 5].copy()
+    out = np.zeros(n, dtype=np.bool_)  # ruled out by a mover
+    best = -1
+    tries = 0
+    while not full and tries < _LAZY:
+        c = _argmax(sc[:, 5], out)
+        if c < 0:
+            break
+        t = brake_contact(cands, c, holonomic, x, y, th, dt, horizon, max_accel, max_alpha,
+                          mv, tol, _WHOLE)
+        mvr[c, 2] = t
+        if t == np.inf:
+            best = c
+            break
+        out[c] = True
+        sc[c, 0] = 0.0
+        sc[c, 5] = -np.inf
+        tries += 1
+    if best < 0 and (full or tries >= _LAZY):
+        for c in range(n):
+            if sc[c, 0] > 0.5:
+                t = brake_contact(cands, c, holonomic, x, y, th, dt, horizon, max_accel,
+                                  max_alpha, mv, tol, _WHOLE)
+                mvr[c, 2] = t
+                if t < np.inf:
+                    sc[c, 0] = 0.0
+                    sc[c, 5] = -np.inf
+        best = _argmax(sc[:, 5], never)
+    if best >= 0:
+        return best, 0 if best == static_best else 1
+    # nothing admissible: the longest escape among the statically admissible
+    top = -np.inf
+    top_score = -np.inf
+    for c in range(n):
+        if raw[c] == -np.inf:
+            continue
+        t_brake = brake_contact(cands, c, holonomic, x, y, th, dt, horizon, max_accel,
+                                max_alpha, mv, tol, True)
+        speed = ev[c, 5]
+        t_hold = mvr[c, 0]
+        if speed > 0.0:
+            t_hold = min(t_hold, ev[c, 0] / speed)
+        esc = max(t_brake, t_hold)
+        mvr[c, 3] = esc
+        if esc > top or (esc == top and raw[c] > top_score):
+            top = esc
+            top_score = raw[c]
+            best = c
+    return best, 2 if best >= 0 else 3
+
+
 def corner_radius(radius: float, res: float) -> float:
     """The clearance (m) to keep from face corners so as to keep ``radius`` from the faces.
 
@@ -499,17 +1003,23 @@ def score_window(cands: Any, ev: Any, holonomic: bool, x: float, y: float, th: f
                  dt: float, max_speed: float, max_accel: float, max_alpha: float,
                  objective: int, tx: float, ty: float, want: float, cap: float,
                  goal_tol: float, weights: Any, nf_end: Any, descent: Any, nf0: float,
-                 nf_scale: float) -> Any:  # pragma: no cover - compiled
+                 nf_scale: float, gaps: Any, w_moving: float) -> Any:  # pragma: no cover
     """Admissibility and the objective for every evaluated candidate.
 
     ``ev`` is :func:`evaluate`'s output. ``objective`` 0 is the classic one (weights
     heading, clearance, velocity, goal; the heading is judged where the robot would
     stop, towards the target ``(tx, ty)``), 1 the global one (weights vel, nf, dnf,
-    goal; ``nf_end`` and ``descent`` per candidate). Returns ``(n, 6)``: admissible
-    (1/0), the four terms, and the weighted score (``-inf`` where inadmissible).
+    goal; ``nf_end`` and ``descent`` per candidate). ``gaps`` are the candidates' least
+    space-time gaps to the moving obstacles (:func:`moving_curves`; empty: none), scored
+    by :func:`~navlab.local.dwa.critics.moving_clearance` with weight ``w_moving`` as a
+    shortfall, ``w_moving * (term - 1)`` (nothing when no mover comes within ``cap``).
+    Returns ``(n, 8)``: admissible (1/0, for the static obstacles), the four terms, the
+    weighted score (``-inf`` where inadmissible), the moving term, and the score
+    without it (as the static DWA has it).
     """
     n = cands.shape[0]
-    out = np.empty((n, 6), dtype=np.float64)
+    out = np.empty((n, 8), dtype=np.float64)
+    moving = gaps.shape[0] > 0
     cs = math.cos(th)
     sn = math.sin(th)
     for c in range(n):
@@ -569,13 +1079,18 @@ def score_window(cands: Any, ev: Any, holonomic: bool, x: float, y: float, th: f
             t2 = critics.nf_alignment(end_dir, descent[c])
             t3 = critics.nf_progress(nf0, nf_end[c], nf_scale)
             t4 = critics.goal_reached(ev[c, 4], goal_tol)
+        t5 = critics.moving_clearance(gaps[c], cap) if moving else 1.0
         out[c, 0] = 1.0 if ok else 0.0
         out[c, 1] = t1
         out[c, 2] = t2
         out[c, 3] = t3
         out[c, 4] = t4
         score = weights[0] * t1 + weights[1] * t2 + weights[2] * t3 + weights[3] * t4
+        out[c, 7] = score if ok else -np.inf
+        if moving:
+            score += w_moving * (t5 - 1.0)
         out[c, 5] = score if ok else -np.inf
+        out[c, 6] = t5
     return out
 
 
@@ -584,25 +1099,28 @@ def evaluate_scored(cands: Any, holonomic: bool, x: float, y: float, th: float, 
                     ox: Any, oy: Any, re: float, cap: float, gx: float, gy: float,
                     goal_tol: float, dt: float, max_speed: float, max_accel: float,
                     max_alpha: float, tx: float, ty: float, want: float, weights: Any,
-                    nf_scale: float) -> Any:  # pragma: no cover - compiled
-    """:func:`evaluate`, then :func:`score_window` with the classic objective, in one call.
+                    nf_scale: float, mv: Any, w_moving: float, tol: float,
+                    full: bool) -> Any:  # pragma: no cover - compiled
+    """The classic objective's whole step in one compiled call.
 
-    Returns ``(ev, sc, best)``: both functions' arrays and the index of the highest
-    score (the first of equals, as ``np.argmax``), ``-1`` when no candidate is
-    admissible. One compiled call per control period instead of two, and no pass
-    over the scores in Python.
+    :func:`evaluate` (the static obstacles), :func:`moving_curves` (the movers ``mv``,
+    rows of :func:`prepare_movers`), :func:`score_window`, :func:`select_window`.
+    Returns ``(ev, sc, mvr, best, status)``: the arrays of those functions (``mvr``
+    ``(n, 4)``) and :func:`select_window`'s answer; with no movers ``best`` is the index
+    of the highest score (the first of equals, as ``np.argmax``), ``-1`` when no
+    candidate is admissible, as the static DWA has it.
     """
     ev = evaluate(cands, holonomic, x, y, th, horizon, ox, oy, re, cap, gx, gy, goal_tol)
+    mvr = np.empty((cands.shape[0], 4))
+    mvr[:, :2] = moving_curves(cands, holonomic, x, y, th, horizon, mv, cap, tol)
     empty = np.zeros(0)
+    gaps = mvr[:, 1].copy() if mv.shape[0] > 0 else empty
     sc = score_window(cands, ev, holonomic, x, y, th, dt, max_speed, max_accel, max_alpha, 0,
-                      tx, ty, want, cap, goal_tol, weights, empty, empty, 0.0, nf_scale)
-    best = -1
-    top = -np.inf
-    for c in range(cands.shape[0]):
-        if sc[c, 5] > top:
-            top = sc[c, 5]
-            best = c
-    return ev, sc, best
+                      tx, ty, want, cap, goal_tol, weights, empty, empty, 0.0, nf_scale, gaps,
+                      w_moving)
+    best, status = select_window(cands, ev, sc, mvr, holonomic, x, y, th, dt, horizon,
+                                 max_accel, max_alpha, mv, tol, full)
+    return ev, sc, mvr, best, status
 
 
 @njit(cache=True, nogil=True)

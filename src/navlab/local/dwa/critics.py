@@ -36,6 +36,7 @@ __all__ = [
     "goal_reached",
     "heading",
     "heading_along",
+    "moving_clearance",
     "nf_alignment",
     "nf_progress",
     "preferred_speed",
@@ -91,6 +92,24 @@ def clearance(dist: float, cap: float) -> float:  # pragma: no cover - compiled
     (0.5, 1.0)
     """
     return min(dist, cap) / cap
+
+
+@njit(**_C)
+def moving_clearance(gap: float, cap: float) -> float:  # pragma: no cover - compiled
+    """``min(gap, cap) / cap``: the least space-time gap to the moving obstacles, scaled.
+
+    ``gap`` is the least, over the held curve, of the distance between the robot's disc
+    and each moving obstacle's predicted disc at the same instant (0 if they touch).
+    The objectives count its shortfall, ``weight * (moving_clearance - 1)``: nothing
+    when no mover comes within ``cap``, and a gap that every candidate has alike (a
+    mover walking away) changes no ranking.
+
+    Examples
+    --------
+    >>> moving_clearance(0.75, 1.5), moving_clearance(0.0, 1.5), moving_clearance(2.0, 1.5)
+    (0.5, 0.0, 1.0)
+    """
+    return min(max(gap, 0.0), cap) / cap
 
 
 def preferred_speed(max_speed: float, goal_distance: float, max_accel: float) -> float:

@@ -45,7 +45,10 @@ from navlab.local.dwa._kernels import (
     evaluate,
     evaluate_scored,
     face_points_m,
+    moving_curves,
+    prepare_movers,
     score_window,
+    select_window,
 )
 from navlab.local.dwa.window import candidates
 from navlab.local.navfn import NavigationFunction
@@ -53,6 +56,11 @@ from navlab.local.registry import register
 from navlab.robot.model import Command, State
 
 __all__ = ["DWA"]
+
+_NO_MOVERS = np.zeros((0, 8))
+_EMPTY = np.zeros(0)
+#: ``select_window``'s status codes, by name.
+_STATUS = ("static", "yielded", "escape", "none")
 
 
 @register
@@ -82,9 +90,19 @@ class DWA(Controller):
         Metres: a curve that passes this close to the goal scores the ``goal`` term.
     use_map : bool
         Obstacles from the known map (with the scan in it), else the scan's returns.
+    moving_margin : float
+        Metres added to the robot's clearance radius (radius + ``safety_margin``) for
+        the moving obstacles (whose predictions are less sure than a wall).
+    moving_clearance : float
+        Weight of the moving-clearance critic, in both objectives: the shortfall of
+        the least space-time gap to the moving obstacles (capped at ``clearance_cap``).
+    contact_tolerance : float
+        Seconds: the times of contact with moving obstacles are exact to this (never
+        later than the true contact).
     """
 
     name: ClassVar[str] = "dwa"
+    plans_in_time: ClassVar[bool] = True
     summary: ClassVar[str] = ("Dynamic Window Approach (Fox et al. 1997; global: Brock & "
                               "Khatib 1999)")
     defaults: ClassVar[dict[str, Any]] = {
@@ -104,6 +122,9 @@ class DWA(Controller):
         "lookahead": 1.0,
         "goal_tolerance": 0.1,
         "use_map": True,
+        "moving_margin": 0.05,
+        "moving_clearance": 0.5,
+        "contact_tolerance": 1e-6,
     }
     choices: ClassVar[dict[str, tuple[str, ...]]] = {"objective": ("classic", "global")}
 
@@ -116,6 +137,12 @@ class DWA(Controller):
                     if self.params["objective"] == "global" else None)
         self.steps = 0
         self.braked = 0
+        self.moving_steps = 0       # steps with a moving obstacle that could matter
+        self.yielded = 0            # ... where the choice differs from the static DWA's
+        self.escaped = 0            # ... where nothing was admissible but an escape
+        self._moving_ids: set[int] = set()
+        self._last_movers = 0
+        self._last_status = 0
         names = (("heading", "clearance", "velocity", "goal")
                  if self.params["objective"] == "classic" else ("vel", "nf", "dnf", "goal"))
         self._names = names
@@ -133,6 +160,28 @@ class DWA(Controller):
         xs, ys = face_points_m(np.ascontiguousarray(obs.known.grid.occupancy), ci, cj, half,
                                f.ox, f.oy, f.res)
         return xs, ys
+
+    def movers(self, obs: Observation, s_max: float | None = None) -> np.ndarray:
+        """The moving obstacles that can matter this step (rows of ``prepare_movers``).
+
+        ``obs.moving`` carried to ``obs.t``, their radii plus the robot's clearance
+        radius and ``moving_margin``; those that no motion at up to ``s_max`` (default
+        the robot's top speed) can bring within ``clearance_cap`` within the horizon
+        are left out. Empty ``(0, 8)`` when none.
+        """
+        m = obs.moving
+        if len(m) == 0:
+            return _NO_MOVERS
+        p = self.params
+        st = obs.state
+        return prepare_movers(
+            st.x, st.y, np.ascontiguousarray(m.xy, dtype=np.float64),
+            np.ascontiguousarray(m.v, dtype=np.float64),
+            np.ascontiguousarray(m.radius, dtype=np.float64),
+            np.ascontiguousarray(m.growth, dtype=np.float64), float(obs.t - m.t),
+            self.clearance_radius + p["moving_margin"],
+            self.robot.max_speed if s_max is None else s_max, p["horizon"],
+            p["clearance_cap"])
 
     @property
     def clearance_radius(self) -> float:
@@ -174,17 +223,35 @@ class DWA(Controller):
 
         Returns the ``candidates`` (rows ``(v, omega, 0)``, or ``(vx, vy, 0)``), each
         one's ``dist`` along its curve, ``end`` pose at the horizon, ``admissible``
-        mask, ``terms`` (the objective's four critics by name), ``score`` and the
-        index ``best`` that :meth:`step` commands (``-1``: nothing admissible).
+        mask (static and moving obstacles), ``static_admissible`` (the static ones
+        alone), ``terms`` (the objective's four critics by name, and ``moving``),
+        ``score`` and the index ``best`` that :meth:`step` commands (``-1``: nothing
+        admissible, it brakes). For the moving obstacles: ``moving_contact`` (the held
+        curve's first contact, ``inf``: none within the horizon), ``moving_gap`` (its
+        least space-time gap, capped), ``brake_contact`` (the first contact while held
+        for a period and braked, ``inf``: none before the stop), ``escape`` (the
+        escape times, ``nan`` unless nothing was admissible), ``status`` (0 the static
+        DWA's choice, 1 yielded, 2 escape, 3 nothing admissible) and ``movers`` (the
+        rows of :meth:`movers`).
         """
-        cands, ev, sc, best = self._window(obs)
+        cands, ev, sc, mvr, best, status, mv = self._window(obs, full=True)
         return {"candidates": cands, "dist": ev[:, 0], "end": ev[:, 1:4],
                 "admissible": sc[:, 0] > 0.5, "speed": ev[:, 5],
-                "terms": {k: sc[:, 1 + i] for i, k in enumerate(self._names)},
-                "score": sc[:, 5], "best": best}
+                "static_admissible": sc[:, 7] > -np.inf,
+                "terms": {**{k: sc[:, 1 + i] for i, k in enumerate(self._names)},
+                          "moving": sc[:, 6]},
+                "score": sc[:, 5], "best": best, "status": status,
+                "moving_contact": mvr[:, 0], "moving_gap": mvr[:, 1],
+                "brake_contact": mvr[:, 2], "escape": mvr[:, 3], "movers": mv}
 
-    def _window(self, obs: Observation) -> tuple[np.ndarray, np.ndarray, np.ndarray, int]:
-        """Candidates, their curves (``evaluate``), scores (``score_window``), the best."""
+    def _window(self, obs: Observation, full: bool = False) -> tuple[
+            np.ndarray, np.ndarray, np.ndarray, np.ndarray, int, int, np.ndarray]:
+        """Candidates, curves, scores, moving results, the best, its status, the movers.
+
+        ``ev`` as :func:`evaluate`, ``sc`` as :func:`score_window` (made final by
+        :func:`select_window`), ``mvr`` the moving obstacles' four columns. ``full``
+        checks every candidate's braking against the movers, not just the best ones.
+        """
         p = self.params
         st = obs.state
         robot = self.robot
@@ -194,6 +261,10 @@ class DWA(Controller):
         gdist = math.hypot(gx - st.x, gy - st.y)
         want = critics.preferred_speed(robot.max_speed, gdist, robot.max_accel)
         nf_scale = robot.max_speed * p["horizon"]
+        s_max = float(np.max(np.hypot(cands[:, 0], cands[:, 1]) if robot.holonomic
+                             else np.abs(cands[:, 0])))
+        mv = self.movers(obs, s_max)
+        tol = p["contact_tolerance"]
         if p["objective"] == "classic":
             tx, ty = self.target(obs)
             if not robot.holonomic and obs.path is not None:
@@ -201,12 +272,12 @@ class DWA(Controller):
                 # it (alone, heading for a far goal round an obstacle, it keeps going)
                 want = min(want, critics.turning_speed(st.x, st.y, st.theta, tx, ty,
                                                        robot.max_omega))
-            ev, sc, best = evaluate_scored(
+            ev, sc, mvr, best, status = evaluate_scored(
                 cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
                 self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"], obs.dt,
                 robot.max_speed, robot.max_accel, robot.max_alpha, tx, ty, want, self._weights,
-                nf_scale)
-            return cands, ev, sc, int(best)
+                nf_scale, mv, p["moving_clearance"], tol, full)
+            return cands, ev, sc, mvr, int(best), int(status), mv
         ev = evaluate(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
                       self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"])
         assert self._nf is not None
@@ -214,26 +285,41 @@ class DWA(Controller):
         nf_end = self._nf.values(obs.known, ends)
         descent = self._nf.descent(obs.known, ends)
         nf0 = float(self._nf.values(obs.known, [(st.x, st.y)])[0])
+        mvr = np.empty((len(cands), 4))
+        mvr[:, :2] = moving_curves(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"],
+                                   mv, p["clearance_cap"], tol)
+        gaps = np.ascontiguousarray(mvr[:, 1]) if len(mv) else _EMPTY
         sc = score_window(cands, ev, robot.holonomic, st.x, st.y, st.theta, obs.dt,
                           robot.max_speed, robot.max_accel, robot.max_alpha, 1, gx, gy,
                           want, p["clearance_cap"], p["goal_tolerance"], self._weights, nf_end,
-                          descent, nf0, nf_scale)
-        score = sc[:, 5]
-        best = int(np.argmax(score)) if np.isfinite(score).any() else -1
-        return cands, ev, sc, best
+                          descent, nf0, nf_scale, gaps, p["moving_clearance"])
+        best, status = select_window(cands, ev, sc, mvr, robot.holonomic, st.x, st.y,
+                                     st.theta, obs.dt, p["horizon"], robot.max_accel,
+                                     robot.max_alpha, mv, tol, full)
+        return cands, ev, sc, mvr, int(best), int(status), mv
 
     # -------------------------------------------------------------------- step
     def step(self, obs: Observation) -> Command:
         """One control period (see the module notes)."""
-        cands, ev, sc, k = self._window(obs)
+        cands, ev, sc, mvr, k, status, mv = self._window(obs, full=self.record)
         self.steps += 1
+        self._last_movers = len(mv)
+        self._last_status = status
+        if len(mv):
+            self.moving_steps += 1
+            self._moving_ids.update(int(i) for i in obs.moving.ids[mv[:, 7].astype(np.int64)])
+            self.yielded += status == 1
+            self.escaped += status == 2
         if k < 0:
             k = len(cands) - 1  # nothing admissible: brake
             self.braked += 1
         if self.record:
             self.last_debug = {"candidates": cands, "admissible": sc[:, 0] > 0.5,
                                "chosen": k, "horizon": self.params["horizon"],
-                               "dist": ev[:, 0]}
+                               "dist": ev[:, 0], "moving_considered": len(mv),
+                               "moving_contact": mvr[:, 0], "moving_gap": mvr[:, 1],
+                               "brake_contact": mvr[:, 2],
+                               "moving_status": _STATUS[status]}
         c = cands[k]
         if self.robot.holonomic:
             st = obs.state
@@ -247,8 +333,20 @@ class DWA(Controller):
         return Command(v=float(c[0]), omega=float(c[1]))
 
     def report(self) -> dict[str, Any]:
-        """How often nothing was admissible (the robot braked), and the NF rebuilds."""
-        out: dict[str, Any] = {"steps_braking": self.braked}
+        """How often nothing was admissible (the robot braked), the moving obstacles, the NF.
+
+        ``moving_obstacles_considered``: how many distinct moving obstacles (by id)
+        could matter at some step; ``steps_with_moving``: at how many steps one could;
+        ``steps_yielding``: at how many the command differed from the static DWA's on
+        the same observation (it slowed, stopped or swerved for a mover);
+        ``steps_escaping``: at how many no candidate was admissible in time and it took
+        the longest escape.
+        """
+        out: dict[str, Any] = {"steps_braking": self.braked,
+                               "moving_obstacles_considered": len(self._moving_ids),
+                               "steps_with_moving": self.moving_steps,
+                               "steps_yielding": self.yielded,
+                               "steps_escaping": self.escaped}
         if self._nf is not None:
             out["navigation_function_rebuilds"] = self._nf.rebuilds
         return out
