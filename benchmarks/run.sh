@@ -4,6 +4,8 @@
 #   bash benchmarks/run.sh continuous [--budget S] [--queries N]    # continuous planners vs OMPL
 #   bash benchmarks/run.sh local [--repeat N]                       # local controllers, DWA vs
 #                                                                   #   python-motion-planning 2.x
+#   bash benchmarks/run.sh moving [--variants N] [--families a,b]   # moving obstacles: every
+#                                                                   #   controller vs IR-SIM's rvo
 # (re-planning and value iteration: benchmarks/run_replan.sh, whose peer needs its own venv)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -12,6 +14,12 @@ if [ ! -x "$venv/bin/python" ]; then
     python3 -m venv "$venv"
 fi
 "$venv/bin/python" -m pip install --quiet --upgrade pip
+if [ "${1:-}" = "moving" ]; then
+    # navlab and IR-SIM only (the grid and sampling peers are not needed here)
+    shift
+    "$venv/bin/python" -m pip install --quiet -e "$here/.." "ir-sim>=2,<3"
+    exec "$venv/bin/python" "$here/bench_moving.py" "$@"
+fi
 "$venv/bin/python" -m pip install --quiet -e "$here/.." pyastar2d tcod pathfinding networkx ompl \
     "python-motion-planning>=2,<3"
 if [ "${1:-}" = "local" ]; then
