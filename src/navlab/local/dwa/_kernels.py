@@ -603,11 +603,14 @@ def _resolve(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: f
 @njit(cache=True, nogil=True)
 def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: float,
              ts: float, tk: Any, px: Any, py: Any, m: int, k2: float, mv: Any, tol: float,
-             cap: float) -> tuple[float, float]:  # pragma: no cover - compiled
+             cap: float, tg: float) -> tuple[float, float]:  # pragma: no cover - compiled
     """A trajectory against every mover: its first contact and its least gap.
 
     The trajectory is :func:`_point`'s, sampled at the knots ``tk[:m + 1]`` (``tk[0] =
     0``) at ``px, py``, with ``|p''| <= k2``; ``mv`` rows as :func:`prepare_movers`'s.
+    A disc grows until ``tg`` seconds and keeps that radius after (``inf``: it grows
+    throughout); ``tg`` should be a knot (a chord across it grows throughout: a
+    contact found there is never late).
     Returns ``(t, gap)``: the first contact within ``tk[m]`` (``inf``: none), exact to
     ``tol``, and the least gap over the trajectory capped at ``cap`` (0 with a contact;
     pass ``cap = 0`` when it is not wanted), the chords' (within their error ``k2
@@ -628,6 +631,7 @@ def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: f
     av = abs(v)
     step = tk[1]  # the knots are uniform
     k = mv.shape[0]
+    t_frozen = tg - 1e-9 * step  # chords from here on keep the radius of tg
     for sweep in range(2):
         if sweep == 1 and (best < np.inf or gap <= 0.0):
             break
@@ -654,7 +658,7 @@ def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: f
                 ta = tk[j0]
                 dax = px[j0] - qx - ux * ta
                 day = py[j0] - qy - uy * ta
-                fa = math.sqrt(dax * dax + day * day) - r - g * ta
+                fa = math.sqrt(dax * dax + day * day) - r - g * min(ta, tg)
             if sweep == 0:
                 gap = min(gap, fa)
             for j in range(j0, m):
@@ -663,26 +667,33 @@ def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: f
                     break
                 tb = tk[j + 1]
                 span = tb - ta
+                # the radius on this chord: rj + gj t
+                if ta >= t_frozen:
+                    gj = 0.0
+                    rj = r + g * tg
+                else:
+                    gj = g
+                    rj = r
                 dbx = px[j + 1] - qx - ux * tb
                 dby = py[j + 1] - qy - uy * tb
-                fb = math.sqrt(dbx * dbx + dby * dby) - r - g * tb
+                fb = math.sqrt(dbx * dbx + dby * dby) - r - g * min(tb, tg)
                 if sweep == 0:
                     gap = min(gap, fb)  # an upper bound on the gap, for the second sweep
                 if fa + fb - lip * span < 2.0 * thr:
                     wx = (dbx - dax) / span
                     wy = (dby - day) / span
-                    ra = r + g * ta
+                    ra = rj + gj * ta
                     if sweep == 0:
                         e = 0.125 * k2 * span * span
-                        s = _chord_root(dax, day, wx, wy, ra + e, g, span)
+                        s = _chord_root(dax, day, wx, wy, ra + e, gj, span)
                         if s >= 0.0:
-                            t = _resolve(x, y, ch, sh, v, w, dt, ts, qx, qy, ux, uy, r, g,
+                            t = _resolve(x, y, ch, sh, v, w, dt, ts, qx, qy, ux, uy, rj, gj,
                                          k2, ta + s, tb, px[j + 1], py[j + 1], tol)
                             if t < np.inf:
                                 best = min(best, t)
                                 break
                     else:
-                        fm = _chord_min(dax, day, wx, wy, ra, g, span)
+                        fm = _chord_min(dax, day, wx, wy, ra, gj, span)
                         if fm < gap:
                             gap = max(fm, 0.0)
                             thr = gap
@@ -756,14 +767,19 @@ def prepare_movers(x: float, y: float, xy: Any, vel: Any, radius: Any, growth: A
 
 @njit(cache=True, nogil=True)
 def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
-                  horizon: float, mv: Any, cap: float,
-                  tol: float) -> Any:  # pragma: no cover - compiled
+                  horizon: float, mv: Any, cap: float, tol: float, tg: float = math.inf,
+                  stand: bool = False) -> Any:  # pragma: no cover - compiled
     """Every candidate's held curve against the movers: ``(n, 2)`` of ``(t, gap)``.
 
     ``t`` is the first contact within ``horizon`` seconds (``inf``: none), exact to
     ``tol``; ``gap`` the least space-time gap over the curve, capped at ``cap`` (0 with
     a contact). The curve is sampled at :data:`_KNOTS` + 1 knots, by rotation (one
-    sine and cosine per candidate), and bounded by ``|p''| = |v omega|``.
+    sine and cosine per candidate), and bounded by ``|p''| = |v omega|``. The discs
+    grow until ``tg`` seconds (rounded up to a knot) and keep that radius after. With
+    ``stand`` the curve goes on beyond the horizon standing still at its end, for ever,
+    and ``gap`` is that extended trajectory's (the end point's least distance to each
+    disc's line from the horizon on): a curve that ends in a person's way scores no
+    gap even when the person reaches it after the horizon.
     """
     n = cands.shape[0]
     out = np.empty((n, 2))
@@ -776,6 +792,9 @@ def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
     tk = np.empty(m + 1)
     for j in range(m + 1):
         tk[j] = horizon * j / m
+    tge = math.inf
+    if tg < horizon:
+        tge = tk[min(max(math.ceil(tg * m / horizon - 1e-9), 0), m)]
     px = np.empty(m + 1)
     py = np.empty(m + 1)
     cs = math.cos(th)
@@ -797,7 +816,15 @@ def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
             px[j] = x + ln * (ch * ca - sh * sa)
             py[j] = y + ln * (sh * ca + ch * sa)
         t, gap = _contact(x, y, ch, sh, v, w, np.inf, 0.0, tk, px, py, m, abs(v * w), mv,
-                          tol, cap)
+                          tol, cap, tge)
+        if stand and gap > 0.0:
+            ex = px[m]
+            ey = py[m]
+            for i in range(mv.shape[0]):
+                f = _chord_min(ex - mv[i, 0] - mv[i, 2] * horizon,
+                               ey - mv[i, 1] - mv[i, 3] * horizon, -mv[i, 2], -mv[i, 3],
+                               mv[i, 4] + mv[i, 5] * min(horizon, tge), 0.0, 1e9)
+                gap = min(gap, max(f, 0.0))
         out[c, 0] = t
         out[c, 1] = gap
     return out
@@ -811,8 +838,12 @@ def brake_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: f
 
     Braking as :func:`score_window` has it (speed and turn rate to 0 together in
     ``ts = max(|v| / max_accel, |omega| / max_alpha)``, on the same curve). Looked for
-    until the stop (or ``horizon``, if sooner); with ``whole``, until ``horizon`` (the
-    robot standing still after the stop). ``inf``: none.
+    until the stop ``t_s = dt + ts`` (or ``horizon``, if sooner) against the growing
+    discs; with ``whole``, also from the stop until ``horizon``, the robot standing
+    still, against the discs on their predicted lines with the radius they had grown
+    to at the stop (passive safety: while the robot moves, a person may turn as the
+    prediction's growth allows; once it stands, only a person who keeps walking on
+    their line runs into it). ``inf``: none.
     """
     if mv.shape[0] == 0:
         return np.inf
@@ -821,18 +852,40 @@ def brake_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: f
     v, w, ch, sh = _motion(cands, c, holonomic, cs, sn)
     av = abs(v)
     ts = max(av / max_accel, abs(w) / max_alpha)
-    t_end = horizon if whole else min(dt + ts, horizon)
-    if t_end <= 0.0:
-        return np.inf
-    m = max(1, math.ceil(t_end * _KNOTS / horizon - 1e-9))
-    tk = np.empty(m + 1)
-    px = np.empty(m + 1)
-    py = np.empty(m + 1)
-    for j in range(m + 1):
-        tk[j] = t_end * j / m
-        px[j], py[j] = _point(x, y, ch, sh, v, w, dt, ts, tk[j])
-    k2 = av * abs(w) + (av / ts if ts > 0.0 else 0.0)
-    return _contact(x, y, ch, sh, v, w, dt, ts, tk, px, py, m, k2, mv, tol, 0.0)[0]
+    t_end = min(dt + ts, horizon)
+    best = np.inf
+    if t_end > 0.0:
+        m = max(1, math.ceil(t_end * _KNOTS / horizon - 1e-9))
+        tk = np.empty(m + 1)
+        px = np.empty(m + 1)
+        py = np.empty(m + 1)
+        for j in range(m + 1):
+            tk[j] = t_end * j / m
+            px[j], py[j] = _point(x, y, ch, sh, v, w, dt, ts, tk[j])
+        k2 = av * abs(w) + (av / ts if ts > 0.0 else 0.0)
+        best = _contact(x, y, ch, sh, v, w, dt, ts, tk, px, py, m, k2, mv, tol, 0.0,
+                        np.inf)[0]
+    if best < np.inf or not whole or t_end >= horizon:
+        return best
+    # standing still at the stop: each disc on its line, its radius frozen there
+    ex, ey = _point(x, y, ch, sh, v, w, dt, ts, t_end)
+    vx0 = v * ch
+    vy0 = v * sh
+    for i in range(mv.shape[0]):
+        qx = mv[i, 0]
+        qy = mv[i, 1]
+        ux = mv[i, 2]
+        uy = mv[i, 3]
+        r = mv[i, 4]
+        dx0 = x - qx
+        dy0 = y - qy
+        if math.sqrt(dx0 * dx0 + dy0 * dy0) <= r and dx0 * (vx0 - ux) + dy0 * (vy0 - uy) >= 0.0:
+            continue  # already in it and not closing in: as _contact has it
+        s = _chord_root(ex - qx - ux * t_end, ey - qy - uy * t_end, -ux, -uy,
+                        r + mv[i, 5] * t_end, 0.0, horizon - t_end)
+        if s >= 0.0:
+            best = min(best, t_end + s)
+    return best
 
 
 _WHOLE = True
@@ -1100,7 +1153,8 @@ def evaluate_scored(cands: Any, holonomic: bool, x: float, y: float, th: float, 
                     goal_tol: float, dt: float, max_speed: float, max_accel: float,
                     max_alpha: float, tx: float, ty: float, want: float, weights: Any,
                     nf_scale: float, mv: Any, w_moving: float, tol: float,
-                    full: bool) -> Any:  # pragma: no cover - compiled
+                    full: bool, tg: float = math.inf,
+                    stand: bool = False) -> Any:  # pragma: no cover - compiled
     """The classic objective's whole step in one compiled call.
 
     :func:`evaluate` (the static obstacles), :func:`moving_curves` (the movers ``mv``,
@@ -1112,7 +1166,7 @@ def evaluate_scored(cands: Any, holonomic: bool, x: float, y: float, th: float, 
     """
     ev = evaluate(cands, holonomic, x, y, th, horizon, ox, oy, re, cap, gx, gy, goal_tol)
     mvr = np.empty((cands.shape[0], 4))
-    mvr[:, :2] = moving_curves(cands, holonomic, x, y, th, horizon, mv, cap, tol)
+    mvr[:, :2] = moving_curves(cands, holonomic, x, y, th, horizon, mv, cap, tol, tg, stand)
     empty = np.zeros(0)
     gaps = mvr[:, 1].copy() if mv.shape[0] > 0 else empty
     sc = score_window(cands, ev, holonomic, x, y, th, dt, max_speed, max_accel, max_alpha, 0,

@@ -125,6 +125,8 @@ class DWA(Controller):
         "moving_margin": 0.05,
         "moving_clearance": 0.5,
         "contact_tolerance": 1e-6,
+        "moving_growth_time": 0.5,
+        "moving_stand": True,
     }
     choices: ClassVar[dict[str, tuple[str, ...]]] = {"objective": ("classic", "global")}
 
@@ -276,7 +278,8 @@ class DWA(Controller):
                 cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
                 self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"], obs.dt,
                 robot.max_speed, robot.max_accel, robot.max_alpha, tx, ty, want, self._weights,
-                nf_scale, mv, p["moving_clearance"], tol, full)
+                nf_scale, mv, p["moving_clearance"], tol, full, p["moving_growth_time"],
+                bool(p["moving_stand"]))
             return cands, ev, sc, mvr, int(best), int(status), mv
         ev = evaluate(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
                       self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"])
@@ -287,7 +290,8 @@ class DWA(Controller):
         nf0 = float(self._nf.values(obs.known, [(st.x, st.y)])[0])
         mvr = np.empty((len(cands), 4))
         mvr[:, :2] = moving_curves(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"],
-                                   mv, p["clearance_cap"], tol)
+                                   mv, p["clearance_cap"], tol, p["moving_growth_time"],
+                                   bool(p["moving_stand"]))
         gaps = np.ascontiguousarray(mvr[:, 1]) if len(mv) else _EMPTY
         sc = score_window(cands, ev, robot.holonomic, st.x, st.y, st.theta, obs.dt,
                           robot.max_speed, robot.max_accel, robot.max_alpha, 1, gx, gy,
