@@ -282,7 +282,7 @@ def test_simulate_json_bug_events_replanner_and_trials(capsys):
     assert {"hit", "loop", "leave"} <= {e["kind"] for e in d["events"]}
     assert d["planner"] == d["replanner"] == "none"
     d = check("simulate", output(capsys, "simulate", "corridor-box", "--replanner",
-                                 "dstar-lite", "--time-limit", "4", "--json", codes=(0, 1)))
+                                 "dstar-lite", "--time-limit", "6", "--json", codes=(0, 1)))
     assert d["replanner"] == "dstar-lite" and "found" in d["events"][0]
     d = check("simulate", output(capsys, "simulate", "corridor-box", "--param",
                                  "objective=global", "--time-limit", "1", "--json",

@@ -162,8 +162,13 @@ def test_a_beam_with_no_reading_neither_marks_nor_clears_the_known_map():
     # one beam along row 5 that gave no reading: it would clear (10, 5) if read as free
     scan = Scan((0.05, 0.45), 0.0, np.zeros(1), np.array([np.nan]), 3.0, 0.12)
     assert km.integrate(scan).shape == (0, 3) and km.occupancy[5, 10]
-    # the same beam with nothing within range clears it
-    km.integrate(scan._replace(ranges=np.array([np.inf])))
+    # the same beam with nothing within range sees it free: a bumper's cell (log-odds
+    # at the clamp, 3.5) is cleared by the ninth such scan (3.5 - 9 x 0.4 < 0), not before
+    free = scan._replace(ranges=np.array([np.inf]))
+    for _ in range(8):
+        km.integrate(free)
+    assert km.occupancy[5, 10]
+    km.integrate(free)
     assert not km.occupancy[5, 10]
 
 
@@ -211,7 +216,11 @@ def test_known_map_clears_what_it_sees_through():
     assert km.occupancy[5, 10] and km.occupancy[5, 15]
     w = World(g)  # nothing there in truth
     sc = RangeScanner(beams=1, fov=0.001, max_range=3.0)
-    # a beam along row 5 from the left sees no return: it clears both
+    # a beam along row 5 from the left sees no return: it clears both (marked cells
+    # are at the log-odds clamp, 3.5; nine scans of -0.4 bring them below 0)
+    for _ in range(8):
+        changed = km.integrate(sc.scan(w, 0.05, 0.45, 0.0, 0.0, np.random.default_rng(0)))
+        assert changed.shape == (0, 3) and km.occupancy[5, 10]
     changed = km.integrate(sc.scan(w, 0.05, 0.45, 0.0, 0.0, np.random.default_rng(0)))
     assert not km.occupancy[5, 10] and not km.occupancy[5, 15]
     assert sorted(map(tuple, changed.tolist())) == [(10, 5, 0), (15, 5, 0)]

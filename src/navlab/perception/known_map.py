@@ -1,15 +1,24 @@
 r"""What the robot knows of the world: its map, learned from its scans.
 
 Two layers, as in a ROS costmap: the **static** layer is the map it was given; the
-**observed** layer holds what its range scans saw. A return marks the cell just
-beyond the beam's end (inside the obstacle surface it hit); the cells a beam crosses
-before that, up to a margin short of the return (or to the full range when nothing
-returned), are seen free and cleared from the observed layer. The static layer is
-never cleared unless asked (``clear_static``): a scan may lie (noise), a map is the
-robot's prior. The known map is ``static | observed``.
+**observed** layer holds what its range scans saw, as a log-odds occupancy grid
+(Moravec and Elfes 1985; Thrun, Burgard and Fox, *Probabilistic Robotics*, ch. 9).
+A return raises the log-odds of the cell just beyond the beam's end (inside the
+obstacle surface it hit) by ``hit``; each cell a beam crosses before that, up to a
+margin short of the return (or to the full range when nothing returned), is seen free
+and lowered by ``miss`` (once per scan, however many beams cross it; a cell both hit
+and crossed in one scan counts as hit). Log-odds stay within ``clamp``, so that a
+wall seen for a minute goes again within a few scans once it is gone, and one noisy
+return or a person passing leaves no permanent wall: a cell is an obstacle of the
+observed layer while its log-odds are above 0 (probability one half). The binary
+:attr:`KnownMap.observed` is that view of it, for the planners.
 
-Every change bumps :attr:`KnownMap.version`, so planners and controllers rebuild
-their derived layers (C-space, navigation function) only when the map changed.
+The static layer is never cleared unless asked (``clear_static``): a scan may lie
+(noise), a map is the robot's prior. The known map is ``static | observed``.
+
+Every change of the binary view bumps :attr:`KnownMap.version`, so planners and
+controllers rebuild their derived layers (C-space, navigation function) only when the
+map changed.
 """
 
 from __future__ import annotations
@@ -20,6 +29,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
+from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
 from navlab.core.jit import njit
 from navlab.geometry.frame import Frame
@@ -30,18 +40,23 @@ __all__ = ["KnownMap"]
 
 
 @njit(cache=True, nogil=True)
-def _update(static: Any, observed: Any, clear_static: bool, seg: Any, hit: Any,
-            clear_to: Any, explain_from: Any, known: Any, cells: Any, tin: Any,
-            tout: Any) -> None:  # pragma: no cover
-    """Clear along each beam up to the fraction ``clear_to`` of it, then mark the hits.
+def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: bool,
+            seg: Any, hit: Any, clear_to: Any, explain_from: Any, known: Any, cells: Any,
+            tin: Any, tout: Any, l_hit: float, l_miss: float, lo: float,
+            hi: float) -> None:  # pragma: no cover
+    """Lower the log-odds along each beam up to the fraction ``clear_to``, raise the hits'.
 
     A beam with a hit (``hit[k, 0] >= 0``) runs to ``2 depth`` beyond its return. Its
     return is *explained* when a cell it crosses beyond the fraction ``explain_from``
     (``2 depth`` short of the return) is an obstacle of ``known`` (the given map's,
-    before this scan) or lies off the map: then it marks nothing.
+    before this scan) or lies off the map: then it marks nothing. Each cell is updated
+    once: ``stamp`` (zeros on entry, left zero on exit) holds 1 for seen free, 2 for hit.
     """
     h, w = static.shape
     mark = np.zeros(seg.shape[0], dtype=np.bool_)
+    touched = np.empty((0, 2), dtype=np.int64)
+    nt = 0
+    cap = 0
     for k in range(seg.shape[0]):
         n, _ = _walk(seg[k, 0], seg[k, 1], seg[k, 2], seg[k, 3], False, EPS, static, False,
                      False, cells, tin, tout)
@@ -49,8 +64,16 @@ def _update(static: Any, observed: Any, clear_static: bool, seg: Any, hit: Any,
         for m in range(n):
             i, j = cells[m, 0], cells[m, 1]
             inside = 0 <= i < w and 0 <= j < h
-            if tout[m] <= clear_to[k] and inside:
-                observed[j, i] = False
+            if tout[m] <= clear_to[k] and inside and stamp[j, i] == 0:
+                stamp[j, i] = 1
+                if nt == cap:
+                    cap = 2 * cap + 256
+                    grown = np.empty((cap, 2), dtype=np.int64)
+                    grown[:nt] = touched[:nt]
+                    touched = grown
+                touched[nt, 0] = i
+                touched[nt, 1] = j
+                nt += 1
                 if clear_static:
                     static[j, i] = False
             if hit[k, 0] >= 0 and tout[m] > explain_from[k] and (not inside or known[j, i]):
@@ -60,7 +83,24 @@ def _update(static: Any, observed: Any, clear_static: bool, seg: Any, hit: Any,
         if mark[k]:
             i, j = hit[k, 0], hit[k, 1]
             if 0 <= i < w and 0 <= j < h:
-                observed[j, i] = True
+                if stamp[j, i] == 0:
+                    if nt == cap:
+                        cap = 2 * cap + 256
+                        grown = np.empty((cap, 2), dtype=np.int64)
+                        grown[:nt] = touched[:nt]
+                        touched = grown
+                    touched[nt, 0] = i
+                    touched[nt, 1] = j
+                    nt += 1
+                stamp[j, i] = 2
+    for q in range(nt):
+        i, j = touched[q, 0], touched[q, 1]
+        if stamp[j, i] == 2:
+            logodds[j, i] = min(logodds[j, i] + l_hit, hi)
+        else:
+            logodds[j, i] = max(logodds[j, i] + l_miss, lo)
+        observed[j, i] = logodds[j, i] > 0.0
+        stamp[j, i] = 0
 
 
 class KnownMap:
@@ -87,6 +127,15 @@ class KnownMap:
         crosses the cells already marked on it, and must still mark its own.) (A return on
         a new obstacle near a corner can still mark the neighbouring cell: the price
         of noise.)
+    hit, miss : float, default 0.85, -0.4
+        The log-odds a return adds to its cell, and a beam crossing a cell (these are
+        an inverse sensor model's ``log(p / (1 - p))`` for ``p`` = 0.7 and 0.4). One
+        return makes an unknown cell an obstacle; after it, three scans that see it free
+        clear it.
+    clamp : (float, float), default (-2.0, 3.5)
+        The log-odds stay in this range (probabilities 0.12 to 0.97): however long a
+        wall was seen, nine free scans clear it; however long a cell was seen free, three
+        returns mark it.
 
     Examples
     --------
@@ -98,14 +147,24 @@ class KnownMap:
     [[5, 2, 1]]
     >>> km.version, bool(km.occupancy[2, 5])
     (1, True)
+    >>> float(km.logodds[2, 5]), float(km.logodds[2, 3])      # hit once, seen free once
+    (0.85, -0.4)
     """
 
     def __init__(self, grid: GridMap, *, clear_static: bool = False,
-                 depth: float = 1e-6) -> None:
+                 depth: float = 1e-6, hit: float = 0.85, miss: float = -0.4,
+                 clamp: tuple[float, float] = (-2.0, 3.5)) -> None:
+        lo, hi = (float(c) for c in clamp)
+        if not (hit > 0 and miss < 0 and lo < 0 < hi):
+            raise InvalidOption(f"log-odds need hit > 0 > miss and clamp low < 0 < high, got "
+                                f"hit={hit}, miss={miss}, clamp={clamp}")
         self.frame = Frame(grid)
         self.base = grid
         self.static = np.array(grid.occupancy, dtype=bool, copy=True)
         self.observed = np.zeros(grid.shape, dtype=bool)
+        self.logodds = np.zeros(grid.shape, dtype=np.float64)
+        self.hit, self.miss, self.clamp = float(hit), float(miss), (lo, hi)
+        self._stamp = np.zeros(grid.shape, dtype=np.int8)
         self.clear_static = bool(clear_static)
         self.depth = float(depth)
         self.version = 0
@@ -116,6 +175,38 @@ class KnownMap:
     def occupancy(self) -> NDArray[np.bool_]:
         """``static | observed`` (a new array)."""
         return self.static | self.observed
+
+    @property
+    def probability(self) -> NDArray[np.float64]:
+        """The observed layer's occupancy probability per cell (0.5: never seen)."""
+        return 1.0 / (1.0 + np.exp(-self.logodds))
+
+    def seen_free(self, cells: Any, below: float | None = None) -> NDArray[np.bool_]:
+        """Whether each cell ``(x, y)`` (rows; ``-1``: none) has log-odds at most ``below``.
+
+        Default ``2 miss``: seen free in at least two scans, and not hit since. Cells off
+        the map (or ``-1``) are not.
+        """
+        c = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+        h, w = self.logodds.shape
+        ok = (c[:, 0] >= 0) & (c[:, 1] >= 0) & (c[:, 0] < w) & (c[:, 1] < h)
+        out = np.zeros(len(c), dtype=bool)
+        lim = 2.0 * self.miss if below is None else float(below)
+        out[ok] = self.logodds[c[ok, 1], c[ok, 0]] <= lim + 1e-9
+        return out
+
+    def hit_cells(self, scan: Scan) -> NDArray[np.int64]:
+        """The cell ``(x, y)`` each beam's return would mark (``-1, -1``: no return)."""
+        f = self.frame
+        a = scan.heading + scan.angles
+        hit = np.isfinite(scan.ranges) & scan.valid
+        at = np.where(hit, scan.ranges + self.depth, 0.0)
+        ox, oy = scan.origin
+        hx = ox + at * np.cos(a)
+        hy = oy + at * np.sin(a)
+        cells = np.stack([np.floor((hx - f.ox) / f.res),
+                          f.height - 1 - np.floor((hy - f.oy) / f.res)], axis=1)
+        return np.where(hit[:, None], cells, -1).astype(np.int64)
 
     @property
     def grid(self) -> GridMap:
@@ -174,11 +265,12 @@ class KnownMap:
         tin = np.empty(self._buf.shape[0])
         tout = np.empty(self._buf.shape[0])
         before = self.static | self.observed
-        _update(self.static, self.observed, self.clear_static, np.ascontiguousarray(seg),
+        _update(self.static, self.observed, self.logodds, self._stamp, self.clear_static,
+                np.ascontiguousarray(seg),
                 np.ascontiguousarray(cells_hit), np.ascontiguousarray(frac),
                 np.ascontiguousarray(explain),
                 self.static.copy() if self.clear_static else self.static,  # as it was
-                self._buf, tin, tout)
+                self._buf, tin, tout, self.hit, self.miss, self.clamp[0], self.clamp[1])
         after = self.static | self.observed
         rows_c, cols_c = np.nonzero(before != after)
         if len(rows_c):
@@ -224,6 +316,7 @@ class KnownMap:
                 rj, ci = np.nonzero(sub)
                 cols, rows = ii[ci], jj[rj]
                 self.observed[rows, cols] = False
+                self.logodds[rows, cols] = np.minimum(self.logodds[rows, cols], 0.0)
                 still = self.static[rows, cols]
                 gone = ~still
                 out.append(np.stack([cols[gone], rows[gone], np.zeros(int(gone.sum()),
@@ -245,6 +338,7 @@ class KnownMap:
         occ = self.static | self.observed
         new = ~occ[c[:, 1], c[:, 0]]
         self.observed[c[:, 1], c[:, 0]] = True
+        self.logodds[c[:, 1], c[:, 0]] = self.clamp[1]     # a touch is certain
         if new.any():
             self.version += 1
             self._grid = None
