@@ -189,3 +189,35 @@ def test_moving_at_and_empty():
     xy, r = m.at(2.0)
     assert xy.tolist() == [[2.0, 0.0]] and math.isclose(r[0], 0.4)
     assert len(Moving.empty()) == 0 and m.to_list()[0]["id"] == 7
+
+
+def test_someone_walking_into_space_seen_free_counts_as_moving_before_min_travel():
+    """A person walking at the robot, first seen 3.5 m away. The robot's beams crossed
+    the space the person walks into: the track counts as moving as soon as its speed is
+    sure, before it has travelled ``min_travel`` (0.5 m, 1.25 s at 0.4 m/s), which is when
+    a predictor without the cue (an empty known map each scan) first reports it."""
+    known, add = _room(w=80)
+    origin = (1.0, 2.0)
+    v = (-0.4, 0.0)
+    rng1, rng2 = np.random.default_rng(2), np.random.default_rng(2)
+    per = Perception(_km(known), noise_std=0.01)
+    plain = Perception(_km(known), noise_std=0.01)
+    discs = _disc((4.75, 2.0), v)
+    first = {}
+    first_seen = None
+    for k in range(40):
+        t = 0.1 * k
+        scan = _scan(known, add, origin, t, discs, 0.01, rng1)
+        if first_seen is None and (per.tracker.beam_track > 0).any():
+            first_seen = t
+        m, _ = per.update(scan, t)
+        plain.known.logodds[:] = 0.0          # never seen anything free: no cue
+        mp, _ = plain.update(_scan(known, add, origin, t, discs, 0.01, rng2), t)
+        if len(m) and "cue" not in first:
+            first["cue"] = t
+        if len(mp) and "plain" not in first:
+            first["plain"] = t
+    assert first_seen is not None and {"cue", "plain"} <= set(first), first
+    # without the cue: not before it has travelled min_travel from where it was born
+    assert first["plain"] >= first_seen + 0.5 / 0.4 - 0.15, (first, first_seen)
+    assert first["cue"] <= first["plain"] - 0.5, first

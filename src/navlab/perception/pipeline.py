@@ -3,7 +3,9 @@ r"""One scan in, the robot's picture of the world out: the known map and what mo
 :class:`Perception` is what the navigator (or a real robot's node) calls once per scan:
 
 1. the tracker (with ``prediction: tracked``) takes the scan
-   (:meth:`~navlab.perception.tracking.Tracker.update`);
+   (:meth:`~navlab.perception.tracking.Tracker.update`), and the tracks whose returns
+   stand where the log-odds map had seen free space are told to the predictor (they
+   came there: they count as moving without first travelling ``min_travel``);
 2. the predictor answers the moving obstacles now
    (:class:`~navlab.perception.prediction.Moving`);
 3. the scan is written into the known map, except the returns of the moving
@@ -103,6 +105,23 @@ class Perception:
         tol = 2.0 * self.noise_std + 0.5 * self.known.frame.res
         return hit & (d <= moving.radius[None, :] + tol).any(axis=1)
 
+    def _free_space_entries(self, scan: Scan) -> None:
+        """Tell the predictor which tracks stand where the map had seen free space.
+
+        A track counts when at least half of its returns (and two or more) land in cells
+        seen free (log-odds at most twice the miss's) before this scan.
+        """
+        owner = np.asarray(self.tracker.beam_track)
+        if not owner.any():
+            return
+        free = self.known.seen_free(self.known.hit_cells(scan))
+        ids = owner[owner > 0]
+        uniq, total = np.unique(ids, return_counts=True)
+        in_free = np.array([int(np.count_nonzero(free[owner == u])) for u in uniq])
+        entered = uniq[(in_free >= 2) & (2 * in_free >= total)]
+        if len(entered):
+            self.predictor.entered_free_space(entered.tolist())
+
     def update(self, scan: Scan, t: float) -> tuple[Moving, NDArray[np.int64]]:
         """Take the scan taken at ``t``; returns the moving obstacles and the changed cells.
 
@@ -110,6 +129,7 @@ class Perception:
         """
         if self.tracker is not None:
             self.tracker.update(scan, t)
+            self._free_space_entries(scan)
         moving = self.predictor.predict(t) if self.predictor is not None else Moving.empty(t)
         self.moving = moving
         skip = self._moving_beams(scan, moving)

@@ -168,6 +168,18 @@ class TrackedPredictor:
         self.max_growth = float(max_growth)
         self.min_travel = float(min_travel)
         self._moving: set[int] = set()                       # ids found moving
+        self._entered: set[int] = set()      # ids seen where the map had seen free space
+
+    def entered_free_space(self, ids: Any) -> None:
+        """Tracks whose returns lie where the known map had seen free space, this scan.
+
+        Something standing where the robot saw nothing before has come there: such a
+        track needs no ``min_travel`` to count as moving (its speed must still pass the
+        tests). A person walking toward the robot is in space its beams crossed a moment
+        ago; an unmapped box's faces are in cells no beam ever crossed. (The perception
+        pipeline tells this from the log-odds map before the scan is written into it.)
+        """
+        self._entered.update(int(i) for i in ids)
 
     def moving_tracks(self) -> list[Any]:
         """The tracker's confirmed tracks that count as moving (see the parameters)."""
@@ -184,7 +196,8 @@ class TrackedPredictor:
             s = tr.speed
             if s < self.min_speed:
                 continue
-            if math.hypot(tr.x - x0, tr.y - y0) < max(self.min_travel, 1.5 * tr.radius):
+            if (tr.id not in self._entered
+                    and math.hypot(tr.x - x0, tr.y - y0) < max(self.min_travel, 1.5 * tr.radius)):
                 continue
             # the variance of the speed along the velocity
             ux, uy = tr.vx / s, tr.vy / s
@@ -194,6 +207,7 @@ class TrackedPredictor:
                 self._moving.add(tr.id)
                 out.append(tr)
         self._moving &= live                     # tracks deleted since are forgotten
+        self._entered &= live
         return out
 
     def predict(self, t: float) -> Moving:
