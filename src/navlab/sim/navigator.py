@@ -268,6 +268,14 @@ class SimRun:
     compiled: bool = False
     min_gap_moving_m: float = math.inf
     tracks: dict[str, Any] = field(default_factory=dict)
+    #: with ``record``: each period's scan and predicted moving obstacles ``(t, ...)``
+    frame_scans: list[tuple[float, Scan]] = field(default_factory=list)
+    predicted: list[tuple[float, Moving]] = field(default_factory=list)
+    #: with ``record``: the observed layer's occupancy probability (0-255, 128 never
+    #: seen) about every 0.5 s, on maps of at most 400,000 cells
+    probability_record: list[tuple[float, NDArray[np.uint8]]] = field(default_factory=list)
+    #: the observed layer's occupancy probability at the end (0-255, 128 never seen)
+    probability_final: NDArray[np.uint8] | None = None
 
     #: columns of :attr:`trajectory`
     COLUMNS = ("t", "x", "y", "theta", "v", "omega", "vx", "vy", "clearance")
@@ -492,6 +500,10 @@ class Navigation:
         self.events: list[dict[str, Any]] = []
         self.changes: list[tuple[float, NDArray[np.int64]]] = []
         self.debug: list[dict[str, Any] | None] = []
+        self.frame_scans: list[tuple[float, Scan]] = []
+        self.predicted: list[tuple[float, Moving]] = []
+        self.probability_record: list[tuple[float, NDArray[np.uint8]]] = []
+        self._next_probability = 0.0
         self.path: NDArray[np.float64] | None = None
         self.path_version = 0
         self.cursor: PathCursor | None = None
@@ -573,8 +585,15 @@ class Navigation:
         self.moving, changed = self.perception.update(scan, t)
         self.track_score.update(t, self.moving)
         self.last_changed = changed
-        if self.record and len(changed):
-            self.changes.append((t, changed))
+        if self.record:
+            if len(changed):
+                self.changes.append((t, changed))
+            self.frame_scans.append((t, scan))
+            self.predicted.append((t, self.moving))
+            if t >= self._next_probability and known.logodds.size <= 400_000:
+                self.probability_record.append(
+                    (t, np.round(255.0 * known.probability).astype(np.uint8)))
+                self._next_probability = t + 0.5
         contact = False
         if scen.bumper is not None:
             contact, _ = scen.bumper.sense(world, state.x, state.y, robot.radius, t)
@@ -708,6 +727,9 @@ class Navigation:
             holonomic=scen.robot.holonomic, setup_ms=self.setup_ms,
             control_setup_ms=self.control_setup_ms, compiled=self.compiled,
             min_gap_moving_m=self.min_gap_moving,
+            frame_scans=self.frame_scans, predicted=self.predicted,
+            probability_record=self.probability_record,
+            probability_final=np.round(255.0 * self.known.probability).astype(np.uint8),
             tracks=self.track_score.report(scen.perception.prediction, self.moving,
                                            self.perception.tracker))
 
