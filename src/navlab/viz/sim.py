@@ -13,9 +13,17 @@ r"""Pictures of simulated runs: the trajectory over the map, and an animation.
 * unknown cells of the known map (grey in a ROS PGM) in their own shade, mid grey
   where they were planned as blocked, light grey where free, named in the legend.
 
-:func:`animate_run` writes a GIF: the robot, its scan, the moving obstacles, the known
-map as it learns, and (for the DWA) the candidate curves of the dynamic window, the
-admissible ones in green, the others in grey, the chosen one in bold.
+:func:`animate_run` writes a GIF: the robot (its own colour, drawn no smaller than a
+hundredth of the view so that it shows on a large map), its scan's beams and returns,
+the true moving obstacles, the robot's tracks of them (dashed outline, id, a velocity
+arrow of one second and the predicted discs one, two and three seconds ahead, fading),
+the known map as it learns (the log-odds map's occupancy probability in grey levels),
+and (for the DWA) the candidate curves of the dynamic window, the admissible ones in
+green, the others in grey, the chosen one in bold.
+
+With several runs (``--compare``), each run's trajectory has its own colour and dash
+pattern (overlapping ones stay apart), and at each collision the moving obstacles are
+drawn where they were at that moment, outlined in the colour of the run that hit.
 
 Both frame a view of the map (:mod:`navlab.viz.view`): by default the known region with
 the trajectories, plans and goal, plus a margin; ``view="path"`` frames the
@@ -60,6 +68,9 @@ LEARNED_COLOR = "#2f6fb0"
 PLAN_COLOR = "#ff7f0e"
 MOVING_COLOR = "#8e44ad"
 SCAN_COLOR = "#17becf"
+ROBOT_COLOR = "#e6007e"
+TRACK_COLOR = "#4a235a"
+_DASHES = ("-", "--", "-.", ":", (0, (5, 1, 1, 1)), (0, (3, 1, 1, 1, 1, 1)))
 _RUN_COLORS = ("#1f77b4", "#d62728", "#2ca02c", "#9467bd", "#8c564b", "#e377c2", "#7f7f7f",
                "#bcbd22")
 
@@ -158,6 +169,51 @@ def _map_handles(run: SimRun, view: View, learned: NDArray[np.bool_] | None) -> 
     ]
 
 
+def _draw_probability(ax: Any, run: SimRun, prob: NDArray[np.uint8] | None,
+                      view: View | None) -> bool:
+    """The observed layer's occupancy probability, in grey levels, where it is above 1/2.
+
+    Cells off the given map's obstacles whose probability (0-255) exceeds 128 are drawn
+    from light (barely) to dark grey (sure); returns whether any was.
+    """
+    if prob is None or run.world is None:
+        return False
+    sl = view.slices if view is not None else (slice(None), slice(None))
+    raw = prob[sl]
+    p = raw.astype(np.float64) / 255.0
+    show = (raw > 128) & ~run.world.known.occupancy[sl]     # 128: never seen (one half)
+    if not show.any():
+        return False
+    grey = np.zeros((*p.shape, 4))
+    level = np.clip((p - 0.5) * 2.0, 0.0, 1.0)
+    grey[..., :3] = (0.75 - 0.6 * level)[..., None]
+    grey[..., 3] = np.where(show, 0.35 + 0.55 * level, 0.0)
+    ax.imshow(grey, origin="upper", extent=_extent(run, view), interpolation="nearest",
+              zorder=1)
+    return True
+
+
+def _draw_tracks(ax: Any, moving: Any, fontsize: float) -> None:
+    """The robot's predicted moving obstacles: outline, id, velocity arrow, the future.
+
+    The predicted discs 1, 2 and 3 s ahead (radius grown by the prediction's growth)
+    fade with time ahead; the arrow shows one second of motion.
+    """
+    for k in range(len(moving)):
+        (x, y), (vx, vy) = moving.xy[k], moving.v[k]
+        r, g = float(moving.radius[k]), float(moving.growth[k])
+        for tau, alpha in ((1.0, 0.22), (2.0, 0.12), (3.0, 0.06)):
+            ax.add_patch(Circle((x + vx * tau, y + vy * tau), r + g * tau, color=TRACK_COLOR,
+                                alpha=alpha, lw=0, zorder=4))
+        ax.add_patch(Circle((x, y), r, fill=False, ec=TRACK_COLOR, lw=1.3, ls="--", zorder=6))
+        if math.hypot(vx, vy) > 1e-6:
+            ax.annotate("", (x + vx, y + vy), (x, y), zorder=7,
+                        arrowprops={"arrowstyle": "->", "color": TRACK_COLOR, "lw": 1.4})
+        ax.annotate(str(int(moving.ids[k])), (x, y), xytext=(0, 7),
+                    textcoords="offset points", ha="center", va="bottom", color=TRACK_COLOR,
+                    fontsize=fontsize, zorder=8)
+
+
 def _trajectory_segments(
     traj: NDArray[np.float64],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -208,6 +264,7 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
     if single and first.known_final is not None and first.world is not None:
         learned = first.known_final.occupancy & ~first.world.known.occupancy
     _draw_world(ax, first, learned=learned, view=v)
+    probability = single and _draw_probability(ax, first, first.probability_final, v)
     colors = run_colors(len(items))
     handles: list[Any] = []
     if single:
@@ -246,10 +303,11 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
             cb.ax.tick_params(labelsize=font_pt(fig))
             cb.set_ticks([0, 1], labels=["0", f"{vmax:.2f}"])
     else:
-        for run, col in zip(items, colors, strict=True):
+        for n, (run, col) in enumerate(zip(items, colors, strict=True)):
             tr = run.trajectory
-            ax.plot(tr[:, 1], tr[:, 2], color=col, lw=2.0, zorder=4)
-            handles.append(Line2D([], [], color=col, lw=2.0,
+            ls = _DASHES[n % len(_DASHES)]
+            ax.plot(tr[:, 1], tr[:, 2], color=col, lw=2.0, ls=ls, zorder=4)
+            handles.append(Line2D([], [], color=col, lw=2.0, ls=ls,
                                   label=f"{run.controller}"
                                   + (f" + {run.planner}" if run.planner != "none" else "")
                                   + f" (seed {run.seed}): {run.reason}"))
@@ -263,6 +321,15 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
                 k = int(np.searchsorted(tr[:, 0], ev["t"], side="right")) - 1
                 k = min(max(k + 1, 0), len(tr) - 1)
                 ax.plot(tr[k, 1], tr[k, 2], marker="x", ms=11, mew=2.5, color="red", zorder=7)
+                if run.world is not None and run.world.moving:
+                    # every moving obstacle where it was at the collision
+                    for m in run.world.moving:
+                        q = m.position(float(ev["t"]))
+                        ax.add_patch(Circle((q[0], q[1]), m.radius, fill=False, lw=1.4,
+                                            ls="--", ec=col, zorder=6))
+                    ax.annotate(f"{ev['t']:.1f} s", (tr[k, 1], tr[k, 2]),
+                                xytext=(6, 6), textcoords="offset points", color=col,
+                                fontsize=font_pt(fig, 8), zorder=8)
     # moving obstacles: their tracks over the run and where they are at its end
     w = first.world
     assert w is not None
@@ -291,6 +358,12 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
     if any(ev["kind"] == "collision" for r in items for ev in r.events):
         handles.append(Line2D([], [], marker="x", color="red", mew=2.5, ls="none",
                               label="collision"))
+        if w.moving:
+            handles.append(Circle((0, 0), 1, fill=False, ls="--", ec="black",
+                                  label="moving obstacles at a collision"))
+    if probability:
+        handles.append(Patch(fc="#555555", ec="none", alpha=0.7,
+                             label="learned: occupancy probability (darker: surer)"))
     if title is None:
         if single:
             r = first
@@ -356,6 +429,13 @@ class _Animation:
         self.changes = list(run.known_changes)
         self.ci = 0
         self.scans = dict(run.scans)
+        self.frame_scans = dict(run.frame_scans)
+        self.predicted = dict(run.predicted)
+        self.tracked_any = any(len(m) for _t, m in run.predicted)
+        self.prob = list(run.probability_record)
+        self.pi = -1
+        # the robot drawn no smaller than a hundredth of the view's diagonal
+        self.robot_r = max(run.radius, 0.01 * math.hypot(xmax - xmin, ymax - ymin))
         has_dwa = any(d is not None and "candidates" in d for d in run.debug)
         learned_any = any(len(ch) and ch[:, 2].astype(bool).any() for _t, ch in self.changes)
         mask = np.zeros(w.known.shape, dtype=bool)
@@ -366,13 +446,20 @@ class _Animation:
               if (w.true.occupancy & ~w.known.occupancy)[self.view.slices].any() else []),
             *unknown_handles(w.known, mask),
             *([Patch(color=LEARNED_COLOR, alpha=0.55, label="learned by the robot")]
-              if learned_any else []),
+              if learned_any and not run.probability_record else []),
+            Line2D([], [], color=ROBOT_COLOR, marker="o", ms=8, ls="none", alpha=0.7,
+                   label="robot"),
             Line2D([], [], color="#1f77b4", lw=1.6, label="trajectory"),
             Line2D([], [], color=PLAN_COLOR, lw=1.2, ls="--", label="global plan"),
-            *([Line2D([], [], color=SCAN_COLOR, marker=".", ls="none", label="scan")]
-              if self.scans else []),
-            *([Patch(color=MOVING_COLOR, alpha=0.6, label="moving obstacle")]
+            *([Line2D([], [], color=SCAN_COLOR, marker=".", lw=0.6, label="scan: beams, returns")]
+              if self.scans or self.frame_scans else []),
+            *([Patch(color=MOVING_COLOR, alpha=0.6, label="moving obstacle (true)")]
               if w.moving else []),
+            *([Line2D([], [], color=TRACK_COLOR, ls="--", marker=">", ms=5,
+                      label="tracked: id, 1 s of velocity, 1-3 s ahead")]
+              if self.tracked_any else []),
+            *([Patch(fc="#555555", alpha=0.7, label="learned: occupancy probability")]
+              if self.prob and learned_any else []),
             *([Line2D([], [], color="#2ca02c", lw=0.8, label="DWA: admissible"),
                Line2D([], [], color="#b0b0b0", lw=0.8, label="DWA: not admissible"),
                Line2D([], [], color="#006400", lw=2.2, label="DWA: chosen")]
@@ -394,7 +481,14 @@ class _Animation:
             self.learned[ch[:, 1], ch[:, 0]] = ch[:, 2].astype(bool)
             self.ci += 1
         ax.clear()
-        _draw_world(ax, run, learned=self.learned & ~self.known0, view=self.view)
+        while self.pi + 1 < len(self.prob) and self.prob[self.pi + 1][0] <= t + 1e-9:
+            self.pi += 1
+        if self.prob:
+            _draw_world(ax, run, view=self.view)
+            if self.pi >= 0:
+                _draw_probability(ax, run, self.prob[self.pi][1], self.view)
+        else:
+            _draw_world(ax, run, learned=self.learned & ~self.known0, view=self.view)
         ax.plot(traj[:k + 1, 1], traj[:k + 1, 2], color="#1f77b4", lw=1.6, zorder=4)
         plan = None
         for pl in run.plans:
@@ -420,23 +514,42 @@ class _Animation:
             kc = dbg["chosen"]
             arc = _candidate_arc(run, x, y, th, c[kc], hz, float(dist[kc]))
             ax.plot(arc[:, 0], arc[:, 1], lw=2.2, color="#006400", zorder=5)
-        # the latest kept scan
-        ks = [st for st in self.scans if st <= t]
-        if ks:
-            p = self.scans[max(ks)].points()
-            ax.scatter(p[:, 0], p[:, 1], s=2, color=SCAN_COLOR, zorder=2, linewidths=0)
+        # this period's scan (recorded runs), else the latest kept one: beams and returns
+        scan = self.frame_scans.get(float(t))
+        if scan is None:
+            ks = [st for st in self.scans if st <= t]
+            scan = self.scans[max(ks)] if ks else None
+        if scan is not None:
+            p = scan.points()
+            if len(p):
+                every = max(1, len(p) // 120)
+                o = np.asarray(scan.origin, dtype=np.float64)
+                ax.add_collection(LineCollection(
+                    [np.array([o, q]) for q in p[::every]], colors=SCAN_COLOR, linewidths=0.4,
+                    alpha=0.35, zorder=2))
+                ax.scatter(p[:, 0], p[:, 1], s=3, color=SCAN_COLOR, zorder=2, linewidths=0)
         for m in w.moving:
             q = m.position(t)
             ax.add_patch(Circle((q[0], q[1]), m.radius, color=MOVING_COLOR, alpha=0.6,
                                 zorder=5))
-        ax.add_patch(Circle((x, y), run.radius, color="#1f77b4", alpha=0.5, zorder=6))
-        ax.plot([x, x + run.radius * math.cos(th)], [y, y + run.radius * math.sin(th)],
+        mv = self.predicted.get(float(t))
+        if mv is not None and len(mv):
+            _draw_tracks(ax, mv, font_pt(self.fig, 8))
+        rr = self.robot_r
+        ax.add_patch(Circle((x, y), rr, color=ROBOT_COLOR, alpha=0.7, zorder=6))
+        ax.plot([x, x + rr * math.cos(th)], [y, y + rr * math.sin(th)],
                 color="black", lw=1.2, zorder=7)
         ax.plot(run.goal[0], run.goal[1], marker="*", ms=13, color=GOAL_COLOR,
                 mec="black", zorder=8, ls="none")
-        ax.set_title(f"{run.scenario}: {run.controller}"
-                     + (f" + {run.planner}" if run.planner != "none" else "")
-                     + f"   t = {t:5.1f} s", fontsize=font_pt(self.fig, 11))
+        # the title at its longest (the time with every digit) fits the frame's width
+        head = f"{run.scenario}: {run.controller}" + (
+            f" + {run.planner}" if run.planner != "none" else "")
+        size = font_pt(self.fig, 11)
+        room = 0.9 * self.fig.get_figwidth() * 72.0 / (0.55 * size)   # characters that fit
+        tail = f"   t = {t:5.1f} s"
+        if len(head) + len(tail) > room:
+            head = head[:max(int(room) - len(tail) - 1, 8)] + "\u2026"
+        ax.set_title(head + tail, fontsize=size)
 
 
 def animate_run(run: SimRun, path: str | os.PathLike[str], *, fps: float = 10.0,
