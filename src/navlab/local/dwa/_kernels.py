@@ -768,7 +768,7 @@ def prepare_movers(x: float, y: float, xy: Any, vel: Any, radius: Any, growth: A
 @njit(cache=True, nogil=True)
 def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
                   horizon: float, mv: Any, cap: float, tol: float, tg: float = math.inf,
-                  stand: bool = False) -> Any:  # pragma: no cover - compiled
+                  stand: float = -1.0) -> Any:  # pragma: no cover - compiled
     """Every candidate's held curve against the movers: ``(n, 2)`` of ``(t, gap)``.
 
     ``t`` is the first contact within ``horizon`` seconds (``inf``: none), exact to
@@ -817,16 +817,31 @@ def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
             py[j] = y + ln * (sh * ca + ch * sa)
         t, gap = _contact(x, y, ch, sh, v, w, np.inf, 0.0, tk, px, py, m, abs(v * w), mv,
                           tol, cap, tge)
-        if stand and gap > 0.0:
+        if stand >= 0.0 and gap > 0.0:
             ex = px[m]
             ey = py[m]
             for i in range(mv.shape[0]):
                 f = _chord_min(ex - mv[i, 0] - mv[i, 2] * horizon,
                                ey - mv[i, 1] - mv[i, 3] * horizon, -mv[i, 2], -mv[i, 3],
-                               mv[i, 4] + mv[i, 5] * min(horizon, tge), 0.0, 1e9)
+                               mv[i, 4] + mv[i, 5] * stand, 0.0, 1e9)
                 gap = min(gap, max(f, 0.0))
         out[c, 0] = t
         out[c, 1] = gap
+    return out
+
+
+@njit(cache=True, nogil=True)
+def moving_margins(mvr: Any, horizon: float, cap: float) -> Any:  # pragma: no cover
+    """The moving critic's input per candidate, from :func:`moving_curves`' ``(t, gap)``.
+
+    The gap where the held curve touches no disc, else ``-cap (1 - t / horizon)``: a
+    contact at ``t`` (negative, the more so the sooner).
+    """
+    n = mvr.shape[0]
+    out = np.empty(n)
+    for c in range(n):
+        t = mvr[c, 0]
+        out[c] = mvr[c, 1] if t == np.inf else -cap * (1.0 - min(t, horizon) / horizon)
     return out
 
 
@@ -889,6 +904,59 @@ def brake_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: f
 
 
 _WHOLE = True
+#: An escape's contact times count up to this many horizons (later ones are equal).
+_ESCAPE_HORIZONS = 4.0
+
+
+@njit(cache=True, nogil=True)
+def escape_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: float,
+                   horizon: float, t_static: float, mv: Any,
+                   tol: float) -> float:  # pragma: no cover - compiled
+    """When candidate ``c``'s way out first meets a mover on its line (``inf``: never).
+
+    The way out is the held curve until ``min(horizon, t_static)`` (``t_static``: when
+    it would meet a static obstacle), then standing there for ever; the movers are the
+    discs of ``mv`` without growth (each person on their predicted line). A robot in
+    a person's way is met however long it waits; one that gets out of it is not.
+    """
+    if mv.shape[0] == 0:
+        return np.inf
+    cs = math.cos(th)
+    sn = math.sin(th)
+    v, w, ch, sh = _motion(cands, c, holonomic, cs, sn)
+    t_end = min(horizon, t_static)
+    best = np.inf
+    if t_end > 0.0 and v != 0.0:
+        m = max(1, math.ceil(t_end * _KNOTS / horizon - 1e-9))
+        tk = np.empty(m + 1)
+        px = np.empty(m + 1)
+        py = np.empty(m + 1)
+        for j in range(m + 1):
+            tk[j] = t_end * j / m
+            px[j], py[j] = _point(x, y, ch, sh, v, w, np.inf, 0.0, tk[j])
+        best = _contact(x, y, ch, sh, v, w, np.inf, 0.0, tk, px, py, m, abs(v * w), mv,
+                        tol, 0.0, 0.0)[0]
+    else:
+        t_end = 0.0
+    if best < np.inf:
+        return best
+    ex, ey = _point(x, y, ch, sh, v, w, np.inf, 0.0, t_end)
+    vx0 = v * ch
+    vy0 = v * sh
+    for i in range(mv.shape[0]):
+        qx = mv[i, 0]
+        qy = mv[i, 1]
+        ux = mv[i, 2]
+        uy = mv[i, 3]
+        r = mv[i, 4]
+        dx0 = x - qx
+        dy0 = y - qy
+        if math.sqrt(dx0 * dx0 + dy0 * dy0) <= r and dx0 * (vx0 - ux) + dy0 * (vy0 - uy) >= 0.0:
+            continue  # already in it and not closing in: as _contact has it
+        s = _chord_root(ex - qx - ux * t_end, ey - qy - uy * t_end, -ux, -uy, r, 0.0, 1e9)
+        if s >= 0.0:
+            best = min(best, t_end + s)
+    return best
 
 
 @njit(cache=True, nogil=True)
@@ -963,19 +1031,18 @@ def select_window(cands: Any, ev: Any, sc: Any, mvr: Any, holonomic: bool, x: fl
         best = _argmax(sc[:, 5], never)
     if best >= 0:
         return best, 0 if best == static_best else 1
-    # nothing admissible: the longest escape among the statically admissible
+    # nothing admissible: among the statically admissible, the latest escape (the held
+    # curve until the horizon or its first static obstacle, then standing there, against
+    # the discs on their lines: out of every person's way is never met), ties by score
     top = -np.inf
     top_score = -np.inf
     for c in range(n):
         if raw[c] == -np.inf:
             continue
-        t_brake = brake_contact(cands, c, holonomic, x, y, th, dt, horizon, max_accel,
-                                max_alpha, mv, tol, True)
         speed = ev[c, 5]
-        t_hold = mvr[c, 0]
-        if speed > 0.0:
-            t_hold = min(t_hold, ev[c, 0] / speed)
-        esc = max(t_brake, t_hold)
+        t_static = ev[c, 0] / speed if speed > 0.0 else np.inf
+        esc = min(escape_contact(cands, c, holonomic, x, y, th, horizon, t_static, mv, tol),
+                  _ESCAPE_HORIZONS * horizon)
         mvr[c, 3] = esc
         if esc > top or (esc == top and raw[c] > top_score):
             top = esc
@@ -1154,7 +1221,7 @@ def evaluate_scored(cands: Any, holonomic: bool, x: float, y: float, th: float, 
                     max_alpha: float, tx: float, ty: float, want: float, weights: Any,
                     nf_scale: float, mv: Any, w_moving: float, tol: float,
                     full: bool, tg: float = math.inf,
-                    stand: bool = False) -> Any:  # pragma: no cover - compiled
+                    stand: float = -1.0) -> Any:  # pragma: no cover - compiled
     """The classic objective's whole step in one compiled call.
 
     :func:`evaluate` (the static obstacles), :func:`moving_curves` (the movers ``mv``,
@@ -1168,7 +1235,7 @@ def evaluate_scored(cands: Any, holonomic: bool, x: float, y: float, th: float, 
     mvr = np.empty((cands.shape[0], 4))
     mvr[:, :2] = moving_curves(cands, holonomic, x, y, th, horizon, mv, cap, tol, tg, stand)
     empty = np.zeros(0)
-    gaps = mvr[:, 1].copy() if mv.shape[0] > 0 else empty
+    gaps = moving_margins(mvr, horizon, cap) if mv.shape[0] > 0 else empty
     sc = score_window(cands, ev, holonomic, x, y, th, dt, max_speed, max_accel, max_alpha, 0,
                       tx, ty, want, cap, goal_tol, weights, empty, empty, 0.0, nf_scale, gaps,
                       w_moving)

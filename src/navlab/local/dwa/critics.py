@@ -96,20 +96,25 @@ def clearance(dist: float, cap: float) -> float:  # pragma: no cover - compiled
 
 @njit(**_C)
 def moving_clearance(gap: float, cap: float) -> float:  # pragma: no cover - compiled
-    """``min(gap, cap) / cap``: the least space-time gap to the moving obstacles, scaled.
+    """``gap / cap`` clipped to ``[-1, 1]``: the space-time margin to the moving obstacles.
 
     ``gap`` is the least, over the held curve, of the distance between the robot's disc
-    and each moving obstacle's predicted disc at the same instant (0 if they touch).
-    The objectives count its shortfall, ``weight * (moving_clearance - 1)``: nothing
-    when no mover comes within ``cap``, and a gap that every candidate has alike (a
-    mover walking away) changes no ranking.
+    and each moving obstacle's predicted disc at the same instant (0 if they touch); a
+    curve that touches one at ``t`` within the horizon ``T`` has the negative margin
+    ``-cap (1 - t / T)`` instead (:func:`~navlab.local.dwa._kernels.moving_margins`):
+    the sooner the contact, the worse, so that among curves that all meet a person the
+    later meeting (slower, or turned away) ranks higher. The objectives count its
+    shortfall, ``weight * (moving_clearance - 1)``: nothing when no mover comes within
+    ``cap``, and a gap that every candidate has alike changes no ranking.
 
     Examples
     --------
     >>> moving_clearance(0.75, 1.5), moving_clearance(0.0, 1.5), moving_clearance(2.0, 1.5)
     (0.5, 0.0, 1.0)
+    >>> moving_clearance(-0.75, 1.5), moving_clearance(-2.0, 1.5)
+    (-0.5, -1.0)
     """
-    return min(max(gap, 0.0), cap) / cap
+    return min(max(gap, -cap), cap) / cap
 
 
 def preferred_speed(max_speed: float, goal_distance: float, max_accel: float) -> float:

@@ -46,6 +46,7 @@ from navlab.local.dwa._kernels import (
     evaluate_scored,
     face_points_m,
     moving_curves,
+    moving_margins,
     prepare_movers,
     score_window,
     select_window,
@@ -95,7 +96,21 @@ class DWA(Controller):
         the moving obstacles (whose predictions are less sure than a wall).
     moving_clearance : float
         Weight of the moving-clearance critic, in both objectives: the shortfall of
-        the least space-time gap to the moving obstacles (capped at ``clearance_cap``).
+        the candidate's space-time margin to the moving obstacles, the least gap
+        (capped at ``clearance_cap``) of its held curve extended by standing at its
+        end, or, when the held curve meets one at ``t``, the negative margin
+        ``-clearance_cap (1 - t / horizon)`` (the sooner, the worse).
+    moving_growth_time : float
+        Seconds: the critic's discs grow as the prediction says for this long and
+        keep that radius after (0: the discs on their predicted lines, as they are).
+        The admissibility check does not use it: a candidate is admissible when,
+        held for a period and braked, it meets no disc grown as predicted until the
+        stop, nor, standing after the stop until the horizon, the disc with the
+        radius it had grown to at the stop (passive safety, and no standing in a
+        person's way).
+    moving_stand : float
+        Seconds of growth of the discs that the critic's extension (the robot standing
+        at the held curve's end for ever) is measured against.
     contact_tolerance : float
         Seconds: the times of contact with moving obstacles are exact to this (never
         later than the true contact).
@@ -123,10 +138,10 @@ class DWA(Controller):
         "goal_tolerance": 0.1,
         "use_map": True,
         "moving_margin": 0.05,
-        "moving_clearance": 0.5,
+        "moving_clearance": 1.5,
         "contact_tolerance": 1e-6,
-        "moving_growth_time": 0.5,
-        "moving_stand": True,
+        "moving_growth_time": 0.0,
+        "moving_stand": 0.0,
     }
     choices: ClassVar[dict[str, tuple[str, ...]]] = {"objective": ("classic", "global")}
 
@@ -279,7 +294,7 @@ class DWA(Controller):
                 self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"], obs.dt,
                 robot.max_speed, robot.max_accel, robot.max_alpha, tx, ty, want, self._weights,
                 nf_scale, mv, p["moving_clearance"], tol, full, p["moving_growth_time"],
-                bool(p["moving_stand"]))
+                float(p["moving_stand"]))
             return cands, ev, sc, mvr, int(best), int(status), mv
         ev = evaluate(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
                       self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"])
@@ -291,8 +306,8 @@ class DWA(Controller):
         mvr = np.empty((len(cands), 4))
         mvr[:, :2] = moving_curves(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"],
                                    mv, p["clearance_cap"], tol, p["moving_growth_time"],
-                                   bool(p["moving_stand"]))
-        gaps = np.ascontiguousarray(mvr[:, 1]) if len(mv) else _EMPTY
+                                   float(p["moving_stand"]))
+        gaps = moving_margins(mvr, p["horizon"], p["clearance_cap"]) if len(mv) else _EMPTY
         sc = score_window(cands, ev, robot.holonomic, st.x, st.y, st.theta, obs.dt,
                           robot.max_speed, robot.max_accel, robot.max_alpha, 1, gx, gy,
                           want, p["clearance_cap"], p["goal_tolerance"], self._weights, nf_end,
