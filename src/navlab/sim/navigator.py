@@ -670,6 +670,9 @@ class Navigation:
         # ---- move
         applied = apply_limits(robot, state, cmd, dt)
         heading, speed, turn = motion(robot, state, applied)
+        # people who react decide their next period from where everyone is now
+        world.step_reactive(t, dt, [(state.x, state.y, speed * math.cos(heading),
+                                     speed * math.sin(heading), robot.radius)])
         hit_at = world.first_contact(state.x, state.y, heading, speed, turn, dt, robot.radius, t)
         if hit_at is not None:
             if not self.in_contact:

@@ -37,6 +37,7 @@ from navlab.geometry.sweep import (
     _first_contact_discs,
     _obstacle_distance,
 )
+from navlab.sim.agents import ReactiveDisc
 
 __all__ = ["MODES", "Contact", "MovingDisc", "Shape", "World", "rasterize"]
 
@@ -279,9 +280,11 @@ class World:
         self.true = known.replace(occupancy=occ, name=f"{known.name} (true)".strip())
         self.add = tuple(add)
         self.remove = tuple(remove)
-        self.moving = tuple(moving)
+        # people who react walk their own copy in each world (a run starts them afresh)
+        self.moving = tuple(m.fresh() if isinstance(m, ReactiveDisc) else m for m in moving)
         self.edge_is_wall = bool(edge_is_wall)
         self._blocked = np.ascontiguousarray(self.true.occupancy)
+        self._nearest: tuple[Any, NDArray[np.int64]] | None = None
 
     @property
     def resolution(self) -> float:
@@ -328,10 +331,97 @@ class World:
         xy = np.array([m.position(t) for m in self.moving])
         v = np.zeros((len(self.moving), 2))
         for k, m in enumerate(self.moving):
+            if isinstance(m, ReactiveDisc):
+                v[k] = m.velocity_at(t)
+                continue
             p = m.pieces(t, t + 1e-3)
             if p:
                 v[k] = p[0][4], p[0][5]
         return xy, v, np.array([m.radius for m in self.moving])
+
+    @property
+    def reactive(self) -> bool:
+        """Whether any moving obstacle reacts (:mod:`navlab.sim.agents`)."""
+        return any(isinstance(m, ReactiveDisc) for m in self.moving)
+
+    def nearest_wall(self, x: float, y: float, reach: float) -> tuple[float, float, float] | None:
+        """The nearest point of a true obstacle to ``(x, y)``: ``(wx, wy, d)``, metres.
+
+        An obstacle square, or the map's edge when it is a wall; ``None`` beyond ``reach``.
+        From the Euclidean distance transform of the true map (the nearest obstacle cells
+        of the cell of ``(x, y)`` and of its eight neighbours), then the nearest point of
+        those cells' squares.
+        """
+        from scipy import ndimage
+
+        if self._nearest is None or self._nearest[0] is not self._blocked:
+            occ = self._blocked
+            if self.edge_is_wall:
+                occ = np.pad(occ, 1, constant_values=True)
+            if not occ.any():
+                self._nearest = (self._blocked, np.zeros((0,), np.int64))
+            else:
+                _d, idx = ndimage.distance_transform_edt(~occ, return_indices=True)
+                self._nearest = (self._blocked, idx)
+        idx = self._nearest[1]
+        if idx.size == 0:
+            return None
+        f = self.frame
+        ci, cj = f.cell_of(x, y)
+        h, w = self._blocked.shape
+        pad = 1 if self.edge_is_wall else 0
+        ci = min(max(ci, -pad), w - 1 + pad)
+        cj = min(max(cj, -pad), h - 1 + pad)
+        hp, wp = idx.shape[1:]
+        best = (math.inf, 0.0, 0.0)
+        # the nearest obstacle cells of this cell and its neighbours: the point's nearest
+        # square is among them; the nearest point of each square, exactly
+        for dj in (-1, 0, 1):
+            for di in (-1, 0, 1):
+                a, b = cj + pad + dj, ci + pad + di
+                if not (0 <= a < hp and 0 <= b < wp):
+                    continue
+                j, i = int(idx[0, a, b]) - pad, int(idx[1, a, b]) - pad
+                x0 = f.ox + i * f.res                 # the square of cell (i, j), metres
+                y0 = f.oy + (h - 1 - j) * f.res
+                wx = min(max(x, x0), x0 + f.res)
+                wy = min(max(y, y0), y0 + f.res)
+                d = math.hypot(x - wx, y - wy)
+                if d < best[0]:
+                    best = (d, wx, wy)
+        d, wx, wy = best
+        return (wx, wy, d) if d <= reach else None
+
+    def step_reactive(self, t: float, dt: float,
+                      robots: Sequence[tuple[float, float, float, float, float]]) -> None:
+        """Let every reacting moving obstacle decide its velocity for ``[t, t + dt]``.
+
+        ``robots``: ``(x, y, vx, vy, radius)`` of each robot at ``t``. Each reactive disc
+        sees the robots (not as reciprocal: an ``orca`` person takes all the avoidance
+        of a robot on itself), the other moving discs (the reactive ones as reciprocal)
+        and its nearest wall, all as they are at ``t`` (they decide together).
+        """
+        if not self.reactive:
+            return
+        state = []
+        for m in self.moving:
+            q = m.position(t)
+            if isinstance(m, ReactiveDisc):
+                vx, vy = m.velocity_at(t)
+            else:
+                p = m.pieces(t, t + 1e-3)
+                vx, vy = (p[0][4], p[0][5]) if p else (0.0, 0.0)
+            state.append((float(q[0]), float(q[1]), vx, vy, m.radius,
+                          isinstance(m, ReactiveDisc)))
+        # a person does not count on a robot to take its half (ORCA's share: all of it)
+        others = [(float(x), float(y), float(vx), float(vy), float(r), False)
+                  for x, y, vx, vy, r in robots]
+        for k, m in enumerate(self.moving):
+            if not isinstance(m, ReactiveDisc):
+                continue
+            x, y = state[k][0], state[k][1]
+            m.step(t, dt, others + state[:k] + state[k + 1:],
+                   self.nearest_wall(x, y, float(m.params["reach"])))
 
     def first_contact(self, x: float, y: float, heading: float, speed: float, turn: float,
                       duration: float, radius: float, t0: float) -> Contact | None:
