@@ -20,6 +20,7 @@ its waits sampled every millisecond against the true discs.
 from __future__ import annotations
 
 import heapq
+import json
 import math
 import time
 
@@ -427,3 +428,94 @@ def test_result_converts_to_a_plan_result():
     assert pr.found and pr.algorithm == "sipp" and pr.cost == 6.0 and pr.steps == 6
     d = pr.to_dict()
     assert d["arrival_time_s"] == pytest.approx(r.arrival_time_s) and len(d["times"]) == 7
+
+
+# ------------------------------------------------------------------ the command line
+ROOM = "builtin:arena"  # 3.1 m x 3.1 m at 0.05 m
+
+
+def run(capsys, *args):
+    from navlab.cli.app import main
+
+    code = main(["plan", ROOM, *args])
+    out, err = capsys.readouterr()
+    return code, out, err
+
+
+def write(tmp_path, name, text):
+    p = tmp_path / name
+    p.write_text(text)
+    return str(p)
+
+
+def plan_schema_check(doc):
+    from jsonschema import Draft202012Validator
+    from referencing import Registry, Resource
+
+    from navlab import schemas
+
+    reg = Registry().with_resources(
+        (schemas.file_name(n), Resource.from_contents(schemas.schema(n))) for n in schemas.names())
+    errors = list(Draft202012Validator(schemas.schema("plan"), registry=reg).iter_errors(doc))
+    assert not errors, [e.message[:200] for e in errors]
+
+
+def test_cli_plans_among_moving_discs_text_and_json(tmp_path, capsys):
+    f = write(tmp_path, "people.yaml",
+              "- {radius: 0.2, start: [1.25, -3.0], velocity: [0.0, 1.0]}\n"
+              "- radius: 0.25\n  waypoints: [[0.5, 2.0], [2.5, 2.0]]\n  speed: 0.4\n"
+              "  mode: bounce\n")
+    code, out, _ = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--moving", f,
+                       "--speed", "0.5")
+    assert code == 0 and out.startswith("sipp: found")
+    assert "2 moving discs, exact safe intervals" in out and "arrival" in out
+    code, out, _ = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--moving", f,
+                       "--speed", "0.5", "--json")
+    d = json.loads(out)
+    plan_schema_check(d)
+    assert d["algorithm"] == "sipp" and d["moving_obstacles"] == 2
+    assert len(d["times"]) == len(d["path"]) and d["times"][-1] == d["arrival_time_s"]
+    # a scenario file works too (its world.moving); without --moving: nothing moves
+    code, out, _ = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--json")
+    d = json.loads(out)
+    plan_schema_check(d)
+    assert d["moving_obstacles"] == 0 and any("as if nothing moved" in n for n in d["notes"])
+
+
+def test_cli_no_path_budget_and_unsafe_start_exit_codes(tmp_path, capsys):
+    code, out, _ = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--horizon", "3",
+                       "--json")
+    assert code == 1 and "horizon" in " ".join(json.loads(out)["notes"])
+    plan_schema_check(json.loads(out))
+    code, _, _ = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--max-expansions", "5")
+    assert code == 3
+    f = write(tmp_path, "m.yaml", "moving:\n  - {radius: 0.3, start: [0.125, 2.9], velocity: [0, 0]}\n")
+    code, _, err = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--moving", f)
+    assert code == 2 and "start 2,2 is unsafe at t = 0 s" in err
+
+
+@pytest.mark.parametrize(("text", "where"), [
+    ("moving:\n  - radius: 0.2\n    waypoints: [[0.5, 2.0], [2.5, 2.0]]\n    speed: fast\n",
+     ":4: moving[0].speed: must be a number > 0, got 'fast'"),
+    ("- {radius: 0.2, start: [1, 1], velocity: [1, 0]}\n- {radius: -1, start: [1, 1], velocity: [1, 0]}\n",
+     ":2: moving[1].radius: must be a number > 0"),
+    ("world:\n  moving:\n    - {radius: 0.2, waypoints: [[1, 1]], speed: 1}\n",
+     ":3: world.moving[0]: needs waypoints"),
+    ("- {radius: 0.2, start: [1, 1], velocity: [1, 0], colour: red}\n",
+     ":1: moving[0].colour: unknown key"),
+    ("just text\n", ":1: expected a list of moving discs"),
+])
+def test_cli_bad_moving_files_name_file_line_and_field(tmp_path, capsys, text, where):
+    f = write(tmp_path, "bad.yaml", text)
+    code, out, err = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--moving", f)
+    assert code == 2 and out == ""
+    assert err.count("\n") == 1 and f"bad.yaml{where}" in err, err
+
+
+def test_cli_options_that_do_not_apply(capsys):
+    code, _, err = run(capsys, "-s", "2,2", "-g", "50,50", "--speed", "1")
+    assert code == 2 and "--speed plans in time: it goes with -a sipp" in err
+    code, _, err = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--weight", "2")
+    assert code == 2 and "--weight does not apply to -a sipp" in err
+    code, _, err = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--smooth")
+    assert code == 2 and "--smooth does not apply to -a sipp" in err

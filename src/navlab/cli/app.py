@@ -21,6 +21,7 @@ from navlab.cli._options import (
     check_output,
     check_plot_path,
     echo,
+    fmt,
     grouped_notes,
     load_map_argument,
     map_dict,
@@ -226,6 +227,35 @@ def _budget(max_expansions: int | None, time_limit: float | None) -> Any:
 
 
 # --------------------------------------------------------------------- commands
+#: ``navlab plan -a sipp``'s own options and their defaults
+SIPP_DEFAULTS: dict[str, Any] = {"moving": None, "speed": None, "horizon": None, "dt": None}
+
+
+def sipp_options(f: Any) -> Any:
+    """--moving, --speed, --horizon and --dt: planning in time (``-a sipp``).
+
+    Hidden from ``--help``, which must fit a screen: the ``--algorithm`` line names
+    ``--moving``, and docs/commands/plan.rst and docs/planners.rst describe them all.
+    """
+    for opt in reversed([
+        click.option("--moving", type=click.Path(path_type=Path), default=None,
+                     metavar="FILE.yaml", hidden=True,
+                     help="-a sipp: the moving discs, in a scenario's world.moving syntax "
+                          "(a list, moving: LIST, or a scenario file). Without it sipp "
+                          "plans as if nothing moved."),
+        click.option("--speed", type=float, default=None, metavar="M/S", hidden=True,
+                     help="-a sipp: the robot's speed along every move (default 0.5)."),
+        click.option("--horizon", type=float, default=None, metavar="S", hidden=True,
+                     help="-a sipp: arrive by S seconds (default 2 x the static "
+                          "path's time + 30)."),
+        click.option("--dt", type=float, default=None, metavar="S", hidden=True,
+                     help="-a sipp: sampling step of discs without linear pieces "
+                          "(default 0.1)."),
+    ]):
+        f = opt(f)
+    return f
+
+
 @app.command(cls=CoordinateCommand, epilog="""\b
 Examples:
   navlab plan builtin:arena --start 2,6 --goal 36,40 -a jps --plot path.png
@@ -233,9 +263,10 @@ Examples:
 @map_argument
 @query_options
 @click.option("--algorithm", "-a", default="astar", show_default=True, metavar="NAME",
-              help="Planner name (see 'navlab planners').")
+              help="Planner (see 'navlab planners'), or sipp: --moving.")
 @search_options
 @robot_options
+@sipp_options
 def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str | None,
          tie_break: str | None, weight: float | None, connectivity: int,
          diagonal_cost: float, corner_cutting: bool,
@@ -243,6 +274,21 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
          time_limit: float | None, unknown: str, seed: int | None, iterations: int | None,
          planner_opts: tuple[str, ...], **robot: Any) -> int:
     """Plan one path on MAP and print it. Robot options (--world, --radius, ...) plan in metres."""
+    temporal = {k: robot.pop(k) for k in SIPP_DEFAULTS}
+    if algorithm == "sipp":
+        return _plan_sipp(map_file, start, goal, temporal, robot, json_out=json_out, plot=plot,
+                          view=view, unknown=unknown, connectivity=connectivity,
+                          max_expansions=max_expansions, ignored={
+                              "--heuristic": heuristic, "--weight": weight,
+                              "--tie-break": tie_break, "--time-limit": time_limit,
+                              "--seed": seed, "--iterations": iterations,
+                              "--option": planner_opts or None,
+                              "--diagonal-cost": None if abs(diagonal_cost - 2 ** 0.5) < 1e-12
+                              else diagonal_cost,
+                              "--corner-cutting": corner_cutting or None})
+    for flag, value in temporal.items():
+        if value is not None:
+            raise InvalidOption(f"--{flag} plans in time: it goes with -a sipp")
     check_algorithms([algorithm])
     check_heuristic(heuristic)
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting,
@@ -275,6 +321,99 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
         if plot is not None:
             echo(f"picture: {plot}")
     return status_code([result])
+
+
+def _plan_sipp(map_file: Path, start: str, goal: str, temporal: dict[str, Any],
+               robot: dict[str, Any], *, json_out: bool, plot: Path | None, view: str,
+               unknown: str, connectivity: int, max_expansions: int | None,
+               ignored: dict[str, Any]) -> int:
+    """``navlab plan -a sipp``: SIPP among the discs of ``--moving`` (none without it)."""
+    from navlab.cli.robot import ROBOT_DEFAULTS, parse_point
+
+    for flag, value in ignored.items():
+        if value is not None:
+            raise InvalidOption(f"{flag} does not apply to -a sipp (it searches safe "
+                                "intervals, shortest time, no corner cutting)")
+    for key, default in ROBOT_DEFAULTS.items():
+        if key not in ("world", "radius") and robot.get(key, default) != default:
+            raise InvalidOption(f"--{key.replace('_', '-')} does not apply to -a sipp "
+                                "(of the robot options it takes --world and --radius)")
+    world = bool(robot.get("world"))
+    if world:
+        sxy, gxy = parse_point(start, "--start"), parse_point(goal, "--goal")
+    else:
+        s = parse_cell(start, "--start", world_flag=True)
+        g = parse_cell(goal, "--goal", world_flag=True)
+    if plot is not None:
+        check_plot_path(plot)
+    moving: tuple[Any, ...] = ()
+    if temporal["moving"] is not None:
+        from navlab.sim.scenario import load_moving
+
+        moving = load_moving(temporal["moving"])
+    grid = load_map_argument(map_file, unknown)
+    radius = robot.get("radius") or 0.0
+    if grid.resolution is None and (world or radius):
+        raise InvalidOption(f"{'--world' if world else '--radius'} needs a map with a "
+                            f"resolution (metres per cell); {map_file} has none")
+    if world:
+        s = tuple(int(v) for v in grid.world_to_cell(sxy))  # type: ignore[assignment]
+        g = tuple(int(v) for v in grid.world_to_cell(gxy))  # type: ignore[assignment]
+    planning = grid
+    if radius:
+        from navlab.cspace import CSpace
+
+        planning = CSpace(grid, radius).inflated
+    from navlab.planners.temporal import sipp
+
+    kw = {k: v for k, v in (("speed", temporal["speed"]), ("horizon", temporal["horizon"]),
+                            ("dt", temporal["dt"])) if v is not None}
+    sr = sipp(planning, s, g, moving, robot_radius=radius, connectivity=connectivity,
+              max_expansions=max_expansions, **kw)
+    result = sr.to_plan_result()
+    if not moving:
+        result = _with_note(result, "no --moving file: planned as if nothing moved")
+    if plot is not None:
+        from navlab.viz import plot_result
+
+        with writing("--plot", plot):
+            plot_result(planning, result, plot, view=view)
+    if json_out:
+        d = result.to_dict()
+        d["map"] = map_dict(grid, map_file)
+        echo(json.dumps(d))
+    else:
+        echo(f"sipp: {sr.status}")
+        what = (f"{len(moving)} moving disc{'s' if len(moving) != 1 else ''}, {sr.method} safe "
+                f"intervals" + (f" (dt {sr.dt:g} s)" if sr.method == "sampled" else ""))
+        echo(f"  moving    {what}, horizon {sr.horizon:.4g} s")
+        if sr.found:
+            waits = (f", {sr.waits} wait{'s' if sr.waits != 1 else ''}, "
+                     f"{sr.wait_time_s:.4g} s in all" if sr.waits else ", no wait")
+            echo(f"  arrival   {sr.arrival_time_s:.4g} s (the earliest, at {sr.speed:g} m/s"
+                 f"{waits})")
+            echo(f"  length    {fmt(result.length, 6)} cells"
+                 + (f" = {fmt(sr.length_m, 4)} m" if grid.resolution is not None else ""))
+            echo(f"  steps     {result.steps}")
+        echo(f"  expanded  {sr.expansions} (cell, safe interval) states")
+        echo(f"  time      {fmt(sr.time_ms, 3)} ms (safe intervals {fmt(sr.intervals_ms, 3)} ms)")
+        if sr.setup_ms > 0:
+            echo(f"  setup     {fmt(sr.setup_ms, 1)} ms (once per process, not in time)")
+        for note in result.notes:
+            echo(f"  note: {note}")
+        if sr.found:
+            echo("  path      " + " ".join(
+                f"{x},{y}@{t:.4g}" + (f"-{d:.4g}" if d > t + 1e-9 else "")
+                for (x, y), t, d in zip(sr.path, sr.times, sr.departures, strict=True)))
+        if plot is not None:
+            echo(f"picture: {plot}")
+    return status_code([result])
+
+
+def _with_note(result: Any, note: str) -> Any:
+    from dataclasses import replace
+
+    return replace(result, notes=(*result.notes, note))
 
 
 @app.command(cls=CoordinateCommand, epilog="""\b

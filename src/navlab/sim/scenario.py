@@ -103,9 +103,14 @@ __all__ = [
     "SimConfig",
     "builtin_names",
     "builtin_path",
+    "load_moving",
     "load_scenario",
     "parse_scenario",
 ]
+
+#: Planners that are not in the registry: ``sipp`` plans in time among the scenario's
+#: moving obstacles (:mod:`navlab.planners.temporal`), from scratch, shortest time.
+TEMPORAL_PLANNERS = ("sipp",)
 
 #: How the navigator re-plans. ``scratch``: the scenario's planner from scratch on the
 #: changed map; ``dstar-lite`` / ``lpastar``: one incremental re-planner
@@ -302,11 +307,19 @@ class _Unknown(InvalidOption):
                                          key, keys))
 
 
+class _Bad(InvalidOption):
+    """A sub-field's value at fault (``_field`` names ``key.field`` and its line)."""
+
+    def __init__(self, key: str, message: str) -> None:
+        self.key = key
+        super().__init__(message)
+
+
 def _field(doc: _Doc, key: str, fn: Any, *args: Any, **kw: Any) -> Any:
     """Run a check; turn its InvalidOption into an error naming ``key`` and its line."""
     try:
         return fn(*args, **kw)
-    except _Unknown as e:
+    except (_Unknown, _Bad) as e:
         raise doc.error(f"{key}.{e.key}" if key else e.key, str(e)) from None
     except MapFormatError:
         raise
@@ -346,29 +359,37 @@ def _shape(item: Any) -> Shape:
 def _moving(item: Any) -> MovingDisc:
     d = _mapping(item, ("radius", "start", "velocity", "waypoints", "speed", "mode",
                         "start_time"))
+
+    def sub(name: str, fn: Any, *args: Any, **kw: Any) -> Any:
+        try:
+            return fn(*args, **kw)
+        except InvalidOption as e:
+            raise _Bad(name, str(e)) from None
+
     if "radius" not in d:
         raise InvalidOption("needs a radius (metres)")
-    radius = _num(d["radius"], "", lo=0, strict=True)
-    start_time = _num(d.get("start_time", 0.0), "", lo=0)
+    radius = sub("radius", _num, d["radius"], "", lo=0, strict=True)
+    start_time = sub("start_time", _num, d.get("start_time", 0.0), "", lo=0)
     if "velocity" in d:
         if "waypoints" in d or "speed" in d:
             raise InvalidOption("give either start and velocity, or waypoints and speed")
         if "start" not in d:
             raise InvalidOption("a constant-velocity disc needs a start [x, y]")
-        return MovingDisc(radius, (_point(d["start"]),), velocity=_point(d["velocity"]),  # type: ignore[arg-type]
+        return MovingDisc(radius, (sub("start", _point, d["start"]),),
+                          velocity=sub("velocity", _point, d["velocity"]),
                           start_time=start_time)
     wps = d.get("waypoints")
     if not isinstance(wps, list) or len(wps) < 2:
         raise InvalidOption("needs waypoints (at least two [x, y]) and a speed, or start and "
                             "velocity")
-    pts = tuple(_point(p) for p in wps)
-    speed = _num(d.get("speed"), "", lo=0, strict=True) if "speed" in d else None
+    pts = tuple(sub(f"waypoints[{i}]", _point, p) for i, p in enumerate(wps))
+    speed = sub("speed", _num, d.get("speed"), "", lo=0, strict=True) if "speed" in d else None
     if speed is None:
         raise InvalidOption("waypoints need a speed (m/s)")
     mode = d.get("mode", "loop")
     if mode not in MODES:
-        raise InvalidOption(f"mode must be one of {', '.join(MODES)}, got {mode!r}")
-    return MovingDisc(radius, pts, speed=speed, mode=mode, start_time=start_time)  # type: ignore[arg-type]
+        raise _Bad("mode", f"must be one of {', '.join(MODES)}, got {mode!r}")
+    return MovingDisc(radius, pts, speed=speed, mode=mode, start_time=start_time)
 
 
 def _load_known(doc: _Doc, spec: Any, base: Path) -> GridMap:
@@ -538,7 +559,7 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
     pname = pd.get("name", "astar")
     if pname is not None and not isinstance(pname, str):
         raise doc.error("planner.name", f"must be a planner name or none, got {pname!r}")
-    if pname not in (None, "none"):
+    if pname not in (None, "none", *TEMPORAL_PLANNERS):
         from navlab.planners import registry
 
         _field(doc, "planner.name", registry.get, pname)
@@ -554,6 +575,11 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
     if replanner not in REPLANNERS:
         raise doc.error("planner.replanner", with_suggestion(
             f"must be one of {', '.join(REPLANNERS)}, got {replanner!r}", replanner, REPLANNERS))
+    if pname in TEMPORAL_PLANNERS:
+        for key, ok in (("objective", "shortest"), ("replanner", "scratch")):
+            if pd.get(key, ok) != ok:
+                raise doc.error(f"planner.{key}", f"{pname} plans the earliest arrival from "
+                                f"scratch: {key} must be {ok}, got {pd[key]!r}")
     planner = PlannerConfig(
         name=None if pname in (None, "none") else pname, options=dict(opts),
         objective=objective,
@@ -685,3 +711,54 @@ def load_scenario(source: str | Path) -> Scenario:
     except (OSError, UnicodeDecodeError) as e:
         raise MapFormatError(p, f"cannot read: {e}") from None
     return parse_scenario(text, p)
+
+
+def load_moving(path: str | Path) -> tuple[MovingDisc, ...]:
+    r"""Moving discs from a YAML file, in the syntax of a scenario's ``world.moving``.
+
+    The file is a list of discs, a mapping with ``moving:`` (the list), or a whole
+    scenario (its ``world.moving``). ``navlab plan -a sipp --moving FILE`` reads it.
+
+    Raises
+    ------
+    MapFormatError
+        The file, the line and the field at fault (``moving[1].speed: ...``).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     f = Path(d) / "m.yaml"
+    ...     _ = f.write_text("- {radius: 0.2, start: [1, 1], velocity: [0.5, 0]}\n"
+    ...                      "- {radius: 0.2, waypoints: [[0, 0], [2, 0]], speed: -1}\n")
+    ...     load_moving(f)
+    Traceback (most recent call last):
+    ...
+    navlab.core.errors.MapFormatError: .../m.yaml:2: moving[1].speed: must be a number > 0, got -1
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as e:
+        raise MapFormatError(p, f"cannot read: {e}") from None
+    doc = _Doc(text, str(p))
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as e:
+        mark = getattr(e, "problem_mark", None)
+        raise MapFormatError(p, f"not valid YAML: {getattr(e, 'problem', e)}",
+                             line=mark.line + 1 if mark is not None else None) from None
+    key = "moving"
+    if isinstance(data, list):
+        doc.lines = {f"moving{k}": v for k, v in doc.lines.items()}
+        items: Any = data
+    elif isinstance(data, dict) and "moving" in data:
+        items = data["moving"]
+    elif isinstance(data, dict) and isinstance(data.get("world"), dict):
+        key, items = "world.moving", data["world"].get("moving") or []
+    else:
+        raise MapFormatError(p, "expected a list of moving discs (a scenario's world.moving), "
+                             "a mapping with moving:, or a scenario", line=1)
+    if not isinstance(items, list):
+        raise doc.error(key, "must be a list of moving discs")
+    return tuple(_field(doc, f"{key}[{i}]", _moving, it) for i, it in enumerate(items))

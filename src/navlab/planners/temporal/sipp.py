@@ -247,7 +247,8 @@ class SippResult:
     def to_plan_result(self) -> PlanResult:
         """The same answer as a :class:`~navlab.core.result.PlanResult`.
 
-        ``algorithm`` ``sipp``, cost and length in cells, the temporal fields in ``stats``.
+        ``algorithm`` ``sipp``, cost and length in cells, the temporal fields in ``stats``;
+        ``optimal`` is false (the arrival time is optimal, the cost is not minimised).
         """
         status = PlanStatus(self.status)
         cells = np.asarray(self.path, dtype=np.int64).reshape(-1, 2)
@@ -260,8 +261,9 @@ class SippResult:
             algorithm="sipp", status=status, start=self.start, goal=self.goal, path=cells,
             cost=length, length=length, expanded=self.expansions, generated=self.generated,
             max_frontier=0, time_ms=self.time_ms, setup_ms=self.setup_ms,
-            options=dict(self.options), heuristic_admissible=True, optimal=True,
-            notes=self.notes, stats=self.stats())
+            options=dict(self.options), heuristic_admissible=True, optimal=False,
+            notes=(*self.notes, "sipp minimises the arrival time (arrival_time_s, optimal), "
+                   "not the path's length") if self.found else self.notes, stats=self.stats())
 
 
 # ------------------------------------------------------------------ safe intervals
