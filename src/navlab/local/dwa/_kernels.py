@@ -651,9 +651,11 @@ def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: f
                 gap = 0.0
                 continue
             lip = av + mv[i, 6] + g
+            if sweep == 0:
+                gap = min(gap, fa)  # the gap at the start is a knot's too
             # no contact (sweep 0), no gap below the least so far (1) before t0
             thr = 0.0 if sweep == 0 else gap
-            j0 = min(int((fa - thr) / (lip * step)), m) if lip > 0.0 else m
+            j0 = max(min(int((fa - thr) / (lip * step)), m), 0) if lip > 0.0 else m
             if j0 > 0:
                 ta = tk[j0]
                 dax = px[j0] - qx - ux * ta
