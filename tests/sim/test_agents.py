@@ -134,3 +134,59 @@ def test_bad_reactive_discs_are_refused():
         ReactiveDisc(0.2, ((0, 0), (1, 0)), 0.5, behaviour="orca", params={"tau": 1.0})
     with pytest.raises(InvalidOption, match="two or more waypoints"):
         ReactiveDisc(0.2, ((0, 0),), 0.5)
+
+
+REACTIVE_SCENARIO = """\
+name: reactive-hall
+map: {room: [10.0, 6.0], resolution: 0.1}
+world:
+  moving:
+    - {radius: 0.25, waypoints: [[8.5, 3.0], [1.5, 3.1]], speed: 0.5, mode: bounce,
+       behaviour: social-force}
+    - {radius: 0.25, waypoints: [[5.0, 5.2], [5.0, 0.8]], speed: 0.4, mode: bounce,
+       behaviour: {name: orca, time_horizon: 2.0}}
+robot: {radius: 0.2, max_speed: 0.6}
+start: [1.0, 3.0]
+goal: [9.0, 3.0]
+sim: {time_limit: 40}
+"""
+
+
+def test_a_scenario_with_people_who_react_runs_and_repeats():
+    from navlab.sim import parse_scenario, simulate
+
+    scen = parse_scenario(REACTIVE_SCENARIO, "hall.yaml")
+    assert [type(m).__name__ for m in scen.moving] == ["ReactiveDisc", "ReactiveDisc"]
+    assert scen.moving[1].params["time_horizon"] == 2.0
+    a = simulate(scen, seed=0).to_dict()
+    b = simulate(scen, seed=0).to_dict()
+    for d in (a, b):
+        for k in ("compute_ms_median", "compute_ms_max", "plan_ms_total", "setup_ms",
+                  "plan_setup_ms", "control_setup_ms", "compiled"):
+            d.pop(k)
+        d["events"] = [{k: v for k, v in e.items() if k != "time_ms"} for e in d["events"]]
+    assert a == b                       # a pure function of scenario and seed
+    assert a["success"] and a["collisions"] == 0, (a["reason"], a["events"][-3:])
+    # the people really reacted: the one walking at the robot left its straight line
+    run = simulate(scen, seed=0)
+    ys = [run.world.moving[0].position(t)[1] for t in np.arange(0.0, a["time_s"], 0.1)]
+    assert max(abs(y - 3.05) for y in ys) > 0.1
+
+
+@pytest.mark.parametrize("line, where, words", [
+    ("behaviour: telepathy", "world.moving[0].behaviour", "social-force"),
+    ("behaviour: {name: orca, tau: 1}", "world.moving[0].behaviour.tau", "time_horizon"),
+    ("behaviour: {name: orca, time_horizon: -1}", "world.moving[0].behaviour.time_horizon",
+     "> 0"),
+])
+def test_a_bad_behaviour_is_named_with_its_line(line, where, words):
+    from navlab.core.errors import MapFormatError
+    from navlab.sim import parse_scenario
+
+    text = ("map: {room: [6.0, 4.0]}\nstart: [1.0, 2.0]\ngoal: [5.0, 2.0]\nworld:\n"
+            "  moving:\n    - {radius: 0.2, waypoints: [[4, 1], [4, 3]], speed: 0.3, "
+            + line + "}\n")
+    with pytest.raises(MapFormatError) as e:
+        parse_scenario(text, "s.yaml")
+    msg = str(e.value)
+    assert msg.startswith("s.yaml:6:") and where in msg and words in msg, msg

@@ -29,6 +29,9 @@ robot.max_speed must be a number > 0, got -1``) and the command exits 2.
         - {radius: 0.2, start: [x, y], velocity: [vx, vy]}
         - {radius: 0.2, waypoints: [[x, y], [x, y]], speed: 0.4, mode: bounce,
            start_time: 0.0}
+        - {radius: 0.25, waypoints: [[x, y], [x, y]], speed: 0.5, mode: loop,
+           behaviour: social-force}   # reacts to the robot (or orca; or a mapping
+                                      # {name: orca, time_horizon: 2.0}: navlab.sim.agents)
     robot:
       kind: diff-drive        # or holonomic
       radius: 0.15
@@ -92,6 +95,8 @@ from navlab.core.grid import GridMap
 from navlab.core.suggest import with_suggestion
 from navlab.perception.prediction import PREDICTIONS
 from navlab.robot.model import KINDS, RobotSpec
+from navlab.sim.agents import BEHAVIOURS, ReactiveDisc
+from navlab.sim.agents import DEFAULTS as BEHAVIOUR_DEFAULTS
 from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MODES, MovingDisc, Shape, World, rasterize
 
@@ -175,7 +180,7 @@ class Scenario:
     known: GridMap
     add: tuple[Shape, ...]
     remove: tuple[Shape, ...]
-    moving: tuple[MovingDisc, ...]
+    moving: tuple[MovingDisc | ReactiveDisc, ...]
     robot: RobotSpec
     start: tuple[float, float]
     heading: float
@@ -356,9 +361,9 @@ def _shape(item: Any) -> Shape:
     raise InvalidOption(f"unknown shape {kind!r}; use box, disc or cells")
 
 
-def _moving(item: Any) -> MovingDisc:
+def _moving(item: Any) -> MovingDisc | ReactiveDisc:
     d = _mapping(item, ("radius", "start", "velocity", "waypoints", "speed", "mode",
-                        "start_time"))
+                        "start_time", "behaviour"))
 
     def sub(name: str, fn: Any, *args: Any, **kw: Any) -> Any:
         try:
@@ -375,6 +380,9 @@ def _moving(item: Any) -> MovingDisc:
             raise InvalidOption("give either start and velocity, or waypoints and speed")
         if "start" not in d:
             raise InvalidOption("a constant-velocity disc needs a start [x, y]")
+        if "behaviour" in d:
+            raise _Bad("behaviour", "a disc that reacts walks waypoints at a speed (no "
+                                    "velocity)")
         return MovingDisc(radius, (sub("start", _point, d["start"]),),
                           velocity=sub("velocity", _point, d["velocity"]),
                           start_time=start_time)
@@ -389,6 +397,21 @@ def _moving(item: Any) -> MovingDisc:
     mode = d.get("mode", "loop")
     if mode not in MODES:
         raise _Bad("mode", f"must be one of {', '.join(MODES)}, got {mode!r}")
+    if "behaviour" in d:
+        b = d["behaviour"]
+        spec = dict(b) if isinstance(b, dict) else {"name": b}
+        name = spec.pop("name", None)
+        if name not in BEHAVIOURS:
+            raise _Bad("behaviour", f"must be one of {', '.join(BEHAVIOURS)} (or a mapping "
+                                    f"with name: and its parameters), got {name!r}")
+        params = {}
+        for k, v in spec.items():
+            if k not in BEHAVIOUR_DEFAULTS[name]:
+                raise _Bad(f"behaviour.{k}", f"unknown {name} parameter; known: "
+                                             f"{', '.join(sorted(BEHAVIOUR_DEFAULTS[name]))}")
+            params[k] = sub(f"behaviour.{k}", _num, v, "", lo=0, strict=True)
+        return ReactiveDisc(radius, pts, speed, mode=mode, behaviour=name,
+                            start_time=start_time, params=params)
     return MovingDisc(radius, pts, speed=speed, mode=mode, start_time=start_time)
 
 

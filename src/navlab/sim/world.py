@@ -268,7 +268,7 @@ class World:
     """
 
     def __init__(self, known: GridMap, *, add: Sequence[Shape] = (),
-                 remove: Sequence[Shape] = (), moving: Sequence[MovingDisc] = (),
+                 remove: Sequence[Shape] = (), moving: Sequence[MovingDisc | ReactiveDisc] = (),
                  edge_is_wall: bool = True) -> None:
         self.frame = Frame(known)
         self.known = known
