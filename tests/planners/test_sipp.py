@@ -519,3 +519,43 @@ def test_cli_options_that_do_not_apply(capsys):
     assert code == 2 and "--weight does not apply to -a sipp" in err
     code, _, err = run(capsys, "-s", "2,2", "-g", "50,50", "-a", "sipp", "--smooth")
     assert code == 2 and "--smooth does not apply to -a sipp" in err
+
+
+# ------------------------------------------------------------------ the navigator
+def sipp_scenario(extra=""):
+    from navlab.sim.scenario import builtin_path, parse_scenario
+
+    p = builtin_path("crossing-timed")
+    text = p.read_text().replace("planner: {name: astar, margin: 0.1}",
+                                 "planner: {name: sipp, margin: 0.1" + extra + "}")
+    assert "name: sipp" in text
+    return parse_scenario(text, "crossing-sipp.yaml", base=p.parent)
+
+
+def test_the_navigator_plans_with_sipp_among_the_known_discs():
+    from navlab.sim.navigator import simulate
+
+    scen = sipp_scenario()
+    assert scen.planner.name == "sipp"
+    run_ = simulate(scen.with_overrides(controller="pure-pursuit"), seed=0)
+    assert run_.reason == "goal reached" and run_.collisions == 0
+    assert run_.plans[0].found and run_.plans[0].reason == "initial"
+    # the first plan is SIPP's among the scenario's disc: the same as planning it here
+    from navlab.cspace import CSpace
+
+    space = CSpace(scen.known, scen.robot.radius + scen.planner.margin, edge_is_wall=True)
+    f = scen.known
+    s = tuple(int(v) for v in f.world_to_cell(scen.start))
+    g = tuple(int(v) for v in f.world_to_cell(scen.goal))
+    r = sipp(space.inflated, s, g, scen.moving, robot_radius=scen.robot.radius + 0.1,
+             speed=scen.robot.max_speed)
+    assert np.allclose(run_.plans[0].path_xy, r.path_xy)
+
+
+def test_scenarios_check_sipp_options():
+    from navlab.core.errors import MapFormatError
+
+    with pytest.raises(MapFormatError, match=r"planner.replanner: sipp plans the earliest"):
+        sipp_scenario(", replanner: dstar-lite")
+    with pytest.raises(MapFormatError, match=r"planner.objective: sipp plans"):
+        sipp_scenario(", objective: safest")

@@ -184,7 +184,7 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
         from navlab.local import registry
 
         registry.get(controller)
-    if planner is not None and planner != "none":
+    if planner is not None and planner not in ("none", "sipp"):  # sipp: not in the registry
         from navlab.planners import registry as planners
 
         planners.get(planner)
@@ -300,7 +300,7 @@ def _compare(scen: Any, names: str, *, planner: str | None, replanner: str | Non
         raise InvalidOption(f"--compare: a controller is named twice in {names!r}")
     for n in wanted:
         registry.get(n)
-    if planner is not None and planner != "none":
+    if planner is not None and planner not in ("none", "sipp"):  # sipp: not in the registry
         from navlab.planners import registry as planners
 
         planners.get(planner)

@@ -118,6 +118,9 @@ class GlobalPlanner:
         self._rp_goal: tuple[int, int] | None = None
         #: the one-time work (ms) of the last :meth:`plan`, kept out of its time
         self.last_setup_ms = 0.0
+        #: ``sipp``: the moving discs' known trajectories and the time of the next plan
+        self.moving: tuple[Any, ...] = ()
+        self.now = 0.0
 
     def space(self, known: KnownMap) -> Any:
         """The C-space of the known map as it is now (rebuilt when it changed)."""
@@ -170,6 +173,8 @@ class GlobalPlanner:
             return (False, np.zeros((0, 2)), 0.0, 0,
                     "the goal is inside an obstacle (grown by the robot's radius) of the known map")
         t0 = Stopwatch()
+        if self.name == "sipp":
+            return self._sipp(space, s, g, t0)
         if self.replanner != "scratch":
             result = self._incremental(space, s, g)
             ms = t0.elapsed_ms(tables=True)
@@ -192,6 +197,36 @@ class GlobalPlanner:
         with contextlib.suppress(InvalidOption):  # a planner that cuts corners: keep its cells
             cells = shortcut(cells, space.inflated)
         return True, f.to_world(cells), ms, expanded, ""
+
+    def _sipp(self, space: Any, start: tuple[int, int], goal: tuple[int, int], t0: Stopwatch
+              ) -> tuple[bool, NDArray[np.float64], float, int, str]:
+        """SIPP on the C-space among the known discs, from now (cells, no shortcut)."""
+        from navlab.core.errors import StartInvalid
+        from navlab.planners.temporal import sipp
+
+        opts = {k: v for k, v in self.options.items()
+                if k in ("speed", "connectivity", "horizon", "dt", "wait", "intervals",
+                         "heuristic", "max_expansions")}
+        if "horizon" in opts:  # seconds from now
+            opts["horizon"] = self.now + float(opts["horizon"])
+        grid = space.inflated
+        c = grid.cell_to_world(start)
+        # a disc that reaches the robot now is the controller's to avoid: plan without it
+        near = [math.dist(m.position(self.now), c) < m.radius + self.radius + grid.resolution
+                for m in self.moving]
+        moving = [m for m, n in zip(self.moving, near, strict=True) if not n]
+        note = "sipp: a moving disc is at the robot; planned without it" if any(near) else ""
+        try:
+            r = sipp(grid, start, goal, moving, robot_radius=self.radius, start_time=self.now,
+                     **opts)
+        except StartInvalid as e:
+            return False, np.zeros((0, 2)), t0.elapsed_ms(tables=True), 0, str(e)
+        ms = t0.elapsed_ms(tables=True)
+        self.last_setup_ms = t0.kernel_ms()
+        if not r.found:
+            return False, np.zeros((0, 2)), ms, r.expansions, r.notes[0] if r.notes else "no path"
+        pxy = np.asarray(r.path_xy, dtype=np.float64).reshape(-1, 2)
+        return True, pxy, ms, r.expansions, note
 
     def _incremental(self, space: Any, start: tuple[int, int], goal: tuple[int, int]) -> Any:
         """One answer of the run's incremental re-planner on the C-space as it is now."""
@@ -484,6 +519,9 @@ class Navigation:
                                  scen.planner.objective, scen.robot.radius + scen.planner.margin,
                                  scen.planner.replanner)
                    if scen.planner.name is not None else None)
+        if self.gp is not None and self.gp.name == "sipp":  # the known trajectories (oracle)
+            self.gp.moving = world.moving
+            self.gp.options.setdefault("speed", scen.robot.max_speed)
         self.goal = scen.goal
         self.reach = scen.sensor.max_range
         self.t = 0.0
@@ -617,6 +655,7 @@ class Navigation:
                 self._want_replan = "path blocked"
             if self._want_replan is not None:
                 why = self._want_replan
+                gp.now = t  # sipp plans from now
                 found, pxy, ms, expanded, note = gp.plan(known, (state.x, state.y), goal)
                 self.plans.append(PlanRecord(t, why, found, pxy, ms, expanded, note,
                                              gp.last_setup_ms))
