@@ -78,8 +78,10 @@ Examples
 ...         return (2.5, 0.5 + 3.0 * (t - 2.5))
 >>> grid = GridMap.from_occupancy(np.zeros((1, 6), bool), resolution=1.0)
 >>> r = sipp(grid, (0, 0), (5, 0), [Disc()], speed=1.0, dt=0.05, horizon=30.0)
->>> r.found, round(r.arrival_time_s, 3), r.waits, round(r.wait_time_s, 3)
-(True, 6.325, 1, 1.325)
+>>> r.found, r.method, r.waits                   # sampled: no pieces(t0, t1)
+(True, 'sampled', 1)
+>>> round(r.departures[1], 3), round(r.arrival_time_s, 3)  # waits in cell (1, 0)
+(2.35, 6.35)
 """
 
 from __future__ import annotations
@@ -281,27 +283,52 @@ def _reach(ob: Any, robot_radius: float, res: float) -> float:
     return (r + robot_radius) / res + HALF_DIAGONAL
 
 
-def _complement(by_cell_unsafe: dict[int, list[tuple[float, float]]], t0: float, horizon: float
-                ) -> dict[int, tuple[list[float], list[float]]]:
-    """Merge each cell's open unsafe intervals; the closed gaps between them are safe."""
+def _complement(cell: NDArray[np.int64], lo: NDArray[np.float64], hi: NDArray[np.float64],
+                t0: float, horizon: float) -> dict[int, tuple[list[float], list[float]]]:
+    """Each cell's open unsafe intervals merged; the closed gaps between them are safe.
+
+    ``cell``, ``lo``, ``hi``: one unsafe interval ``(lo, hi)`` of cell ``cell`` a row, in
+    any order. Intervals that touch (within ``EPS``) merge.
+    """
     out: dict[int, tuple[list[float], list[float]]] = {}
-    for v, spans in by_cell_unsafe.items():
-        spans.sort()
-        los: list[float] = []
-        his: list[float] = []
-        cur = t0
-        for lo, hi in spans:
-            if lo > cur + EPS:
-                los.append(cur)
-                his.append(min(lo, horizon))
-            if hi > cur:
-                cur = hi
-            if cur >= horizon:
-                break
-        if cur < horizon - EPS:
-            los.append(cur)
-            his.append(horizon)
-        out[v] = (los, his)
+    if len(cell) == 0:
+        return out
+    order = np.lexsort((lo, cell))
+    cell, lo, hi = cell[order], lo[order], hi[order]
+    # the running end of the unsafe time within each cell, on exact integers: times in
+    # units of 2**-30 s from t0 (1 ns), the cell's rank above them
+    rank = np.concatenate([[0], np.cumsum(cell[1:] != cell[:-1])])
+    quantum = 2.0 ** 30
+    span = max(math.ceil((horizon - t0) * quantum) + 4, 1)
+    qhi = rank * span + np.round((np.clip(hi, t0, horizon) - t0) * quantum).astype(np.int64)
+    qlo = rank * span + np.round((np.clip(lo, t0, horizon) - t0) * quantum).astype(np.int64)
+    reach = np.maximum.accumulate(qhi)
+    new = np.ones(len(cell), dtype=bool)
+    new[1:] = (cell[1:] != cell[:-1]) | (qlo[1:] > reach[:-1] + 2)  # 2 ns: EPS
+    starts = np.flatnonzero(new)
+    m_cell, m_lo = cell[starts], lo[starts]
+    m_hi = np.maximum.reduceat(hi, starts)
+    # the safe gaps: before each merged run, and after the last run of each cell
+    first = np.ones(len(starts), dtype=bool)
+    first[1:] = m_cell[1:] != m_cell[:-1]
+    last = np.ones(len(starts), dtype=bool)
+    last[:-1] = m_cell[1:] != m_cell[:-1]
+    prev_hi = np.where(first, t0, np.concatenate([[t0], m_hi[:-1]]))
+    g_cell = np.concatenate([m_cell, m_cell[last]])
+    g_lo = np.concatenate([prev_hi, m_hi[last]])
+    g_hi = np.concatenate([np.minimum(m_lo, horizon), np.full(int(last.sum()), horizon)])
+    keep = g_hi - g_lo > EPS
+    for v in np.unique(m_cell).tolist():
+        out[v] = ([], [])  # a cell unsafe throughout keeps no interval
+    order = np.lexsort((g_lo[keep], g_cell[keep]))
+    k_cell = g_cell[keep][order]
+    k_lo, k_hi = g_lo[keep][order].tolist(), g_hi[keep][order].tolist()
+    bounds = np.flatnonzero(np.diff(k_cell)) + 1
+    begins = [0, *bounds.tolist()]
+    ends = [*bounds.tolist(), len(k_cell)]
+    for v, a_, b_ in zip(k_cell[begins].tolist() if len(k_cell) else [], begins, ends,
+                         strict=False):
+        out[v] = (k_lo[a_:b_], k_hi[a_:b_])
     return out
 
 
@@ -309,7 +336,9 @@ def _exact(grid: GridMap, free: NDArray[np.bool_], obstacles: Sequence[Any],
            robot_radius: float, res: float, t0: float, horizon: float
            ) -> dict[int, tuple[list[float], list[float]]]:
     h, w = free.shape
-    unsafe: dict[int, list[tuple[float, float]]] = {}
+    cells: list[NDArray[np.int64]] = []
+    los: list[NDArray[np.float64]] = []
+    his: list[NDArray[np.float64]] = []
     for ob in obstacles:
         big_r = _reach(ob, robot_radius, res)
         for ta, tb, qx, qy, ux, uy in ob.pieces(t0, horizon):
@@ -348,11 +377,13 @@ def _exact(grid: GridMap, free: NDArray[np.bool_], obstacles: Sequence[Any],
                 lo = np.maximum((-b - sq) / a, 0.0)
                 hi = np.minimum((-b + sq) / a, length)
                 hit &= lo < hi
-            idx = (cy * w + cx)[hit]
-            for v, a_, b_ in zip(idx.tolist(), (ta + lo[hit]).tolist(), (ta + hi[hit]).tolist(),
-                                 strict=True):
-                unsafe.setdefault(v, []).append((a_, b_))
-    return _complement(unsafe, t0, horizon)
+            cells.append((cy * w + cx)[hit])
+            los.append(ta + lo[hit])
+            his.append(ta + hi[hit])
+    if not cells:
+        return {}
+    return _complement(np.concatenate(cells), np.concatenate(los), np.concatenate(his),
+                       t0, horizon)
 
 
 def _sampled(grid: GridMap, free: NDArray[np.bool_], obstacles: Sequence[Any],
@@ -395,30 +426,8 @@ def _sampled(grid: GridMap, free: NDArray[np.bool_], obstacles: Sequence[Any],
     edge = np.diff(table, axis=1)  # +1: a run of unsafe samples starts; -1: one ended
     sr, sk = np.nonzero(edge == 1)  # row-major: by cell, then by sample
     _, ek = np.nonzero(edge == -1)
-    rcell, rka, rkb = rows[sr], sk, ek - 1
     half = dt / 2.0
-    out: dict[int, tuple[list[float], list[float]]] = {}
-    prev_cell = -1
-    los: list[float] = []
-    his: list[float] = []
-    cur = t0
-    for v, ka, kb in zip(rcell.tolist(), rka.tolist(), rkb.tolist(), strict=True):
-        if v != prev_cell:
-            if prev_cell >= 0 and cur < horizon - EPS:
-                los.append(cur)
-                his.append(horizon)
-            los, his = [], []
-            out[v] = (los, his)
-            prev_cell, cur = v, t0
-        lo = t0 + ka * dt - half
-        if lo > cur + EPS:
-            los.append(cur)
-            his.append(min(lo, horizon))
-        cur = t0 + kb * dt + half
-    if prev_cell >= 0 and cur < horizon - EPS:
-        los.append(cur)
-        his.append(horizon)
-    return out
+    return _complement(rows[sr], t0 + sk * dt - half, t0 + (ek - 1) * dt + half, t0, horizon)
 
 
 def safe_intervals(grid: GridMap, obstacles: Sequence[MovingObstacle], *,
