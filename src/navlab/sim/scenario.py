@@ -59,7 +59,7 @@ robot.max_speed must be a number > 0, got -1``) and the command exits 2.
       horizon: 3.0            # seconds over which the predicted radius grows ...
       max_growth: 0.3         # ... by at most this many m/s
     planner:
-      name: astar             # any registered planner, or none
+      name: astar             # any registered planner, sipp (in time, among world.moving), or none
       options: {}             # its options (heuristic, weight, connectivity, ...)
       objective: shortest     # shortest | balanced | safest (navlab.cspace)
       margin: 0.1             # metres of inflation beyond the robot's radius
