@@ -187,6 +187,41 @@ def check_sampled_plan(r, un, dt, m):
     assert r.waits == waits
 
 
+class Parked:
+    """A disc that stands at (x, y) until t_leave, then walks up at 0.5 m/s."""
+
+    radius = 0.2
+
+    def __init__(self, x, y, t_leave):
+        self.x, self.y, self.t_leave = x, y, t_leave
+
+    def position(self, t):
+        return (self.x, self.y + max(0.0, t - self.t_leave) * 0.5)
+
+
+def test_a_doorway_held_shut_forces_the_same_wait_as_spacetime_astar():
+    # a wall with one door, a disc standing in it until 8 s: the robot must wait; the
+    # space-time A* expands every (cell, sample) on its side until then, SIPP one state
+    # per cell
+    occ = np.zeros((20, 30), bool)
+    occ[:, 15] = True
+    occ[10, 15] = False
+    grid = GridMap(occ, resolution=0.1)
+    door = grid.cell_to_world((15, 10))
+    obs = [Parked(float(door[0]), float(door[1]), 8.0)]
+    dt, m, kmax = 0.1, 2, 300
+    un = unsafe_table(grid, obs, 0.0, dt, kmax)
+    t0 = time.perf_counter()
+    k = spacetime_astar(grid, (2, 10), (27, 10), un, m)
+    t_ref = time.perf_counter() - t0
+    r = sipp(grid, (2, 10), (27, 10), obs, speed=0.1 / (m * dt), connectivity=4, dt=dt,
+             horizon=kmax * dt)
+    assert r.found and r.arrival_time_s == pytest.approx(k * dt, abs=1e-6)
+    assert r.waits == 1 and r.wait_time_s > 5.0 and r.arrival_time_s > 8.0
+    print(f"doorway: SIPP {r.time_ms:.1f} ms ({r.expansions} expansions), "
+          f"space-time A* {t_ref * 1e3:.1f} ms")
+
+
 def test_without_waiting_equals_spacetime_astar_without_waits():
     rng = np.random.default_rng(7)
     dt, kmax, m = 0.25, 100, 2

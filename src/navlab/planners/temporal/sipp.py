@@ -493,7 +493,8 @@ def sipp(grid: GridMap, start: Sequence[int], goal: Sequence[int],
     ----------
     grid : GridMap
         The static map (blocked cells are never entered), metres through its
-        resolution and origin (without a resolution: 1 m per cell).
+        resolution and origin (without a resolution: 1 m per cell). Cell costs are
+        ignored: the cost is time.
     start, goal : (int, int)
         Cells ``(x, y)``.
     obstacles : sequence of MovingObstacle
