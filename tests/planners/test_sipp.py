@@ -30,7 +30,7 @@ import pytest
 from navlab.core.errors import InvalidOption, StartInvalid
 from navlab.core.grid import GridMap
 from navlab.planners.api import plan as plan_path
-from navlab.planners.temporal import safe_intervals, sipp
+from navlab.planners.temporal.sipp import safe_intervals, sipp
 from navlab.sim.world import MovingDisc
 
 HALF_DIAG = math.sqrt(2.0) / 2.0

@@ -364,7 +364,7 @@ def _plan_sipp(map_file: Path, start: str, goal: str, temporal: dict[str, Any],
         from navlab.cspace import CSpace
 
         planning = CSpace(grid, radius).inflated
-    from navlab.planners.temporal import sipp
+    from navlab.planners.temporal.sipp import sipp
 
     kw = {k: v for k, v in (("speed", temporal["speed"]), ("horizon", temporal["horizon"]),
                             ("dt", temporal["dt"])) if v is not None}

@@ -202,7 +202,7 @@ class GlobalPlanner:
               ) -> tuple[bool, NDArray[np.float64], float, int, str]:
         """SIPP on the C-space among the known discs, from now (cells, no shortcut)."""
         from navlab.core.errors import StartInvalid
-        from navlab.planners.temporal import sipp
+        from navlab.planners.temporal.sipp import sipp
 
         opts = {k: v for k, v in self.options.items()
                 if k in ("speed", "connectivity", "horizon", "dt", "wait", "intervals",
