@@ -434,6 +434,12 @@ def test_unreachable_goals():
     r = sipp(corridor(), (0, 0), (6, 0), [], speed=1.0, horizon=5.0)
     assert not r.found and "horizon" in r.notes[0]
     assert sipp(corridor(), (0, 0), (6, 0), [], speed=1.0, horizon=6.0).found
+    r = sipp(corridor(), (0, 0), (6, 0), [], speed=1.0, horizon=0.0)
+    assert not r.found and "horizon" in r.notes[0]
+    r = sipp(corridor(), (2, 0), (2, 0), [], horizon=0.0)
+    assert r.found and r.path == ((2, 0),) and r.arrival_time_s == 0.0 and r.length_m == 0.0
+    with pytest.raises(InvalidOption, match="before start_time"):
+        sipp(corridor(), (0, 0), (6, 0), [], start_time=1.0, horizon=0.5)
     # the budget
     r = sipp(corridor(), (0, 0), (6, 0), [], speed=1.0, max_expansions=3)
     assert r.status == "expansion_limit" and r.expansions == 3

@@ -605,7 +605,7 @@ def sipp(grid: GridMap, start: Sequence[int], goal: Sequence[int],
     s_los, s_his = by_cell.get(sv, full)
     j0 = -1
     for j, (lo, hi) in enumerate(zip(s_los, s_his, strict=True)):
-        if lo <= start_time + EPS and hi > start_time + EPS:
+        if lo <= start_time + EPS and hi >= start_time - EPS:
             j0 = j
             break
     if j0 < 0:
