@@ -128,6 +128,7 @@ def test_moving_curves_first_contact_and_gap_against_dense_sampling(tg):
 def test_the_standing_extension_is_the_end_points_least_gap_to_each_line():
     rng = np.random.default_rng(3)
     far = np.linspace(H, H + 200.0, 200001)
+    inside = 0
     for _ in range(20):
         st = State(5.0, 5.0, rng.uniform(-math.pi, math.pi), v=rng.uniform(0, 0.6))
         mv = random_movers(rng, st.x, st.y, 2)
@@ -136,14 +137,14 @@ def test_the_standing_extension_is_the_end_points_least_gap_to_each_line():
         stand = moving_curves(cands, False, st.x, st.y, st.theta, H, mv, 1.5, 1e-7, 0.0, 0.5)
         for c, (v, w, _) in enumerate(cands):
             assert stand[c, 0] == plain[c, 0]          # the contact is the held curve's
-            if plain[c, 1] == 0.0:
-                assert stand[c, 1] == 0.0
-                continue
             end = arc_points(st.x, st.y, st.theta, v, w, np.array([H]))
             rest = min(float(np.min(np.hypot(*(end - row[:2] - far[:, None] * row[2:4]).T)
                                     - row[4] - 0.5 * row[5])) for row in mv)
-            want = min(plain[c, 1], max(rest, 0.0))
+            # negative in a person's way: how deep, down to -cap
+            want = min(plain[c, 1], max(rest, -1.5))
             assert stand[c, 1] == pytest.approx(want, abs=2e-3)
+            inside += rest < 0.0
+    assert inside > 5
 
 
 def braked_reference(st: State, v: float, w: float, row_set: np.ndarray,
@@ -221,9 +222,11 @@ def test_escape_contact_is_the_way_out_met_on_the_nominal_lines():
 
 
 def test_the_moving_margin_counts_the_time_to_contact():
-    mvr = np.array([[math.inf, 0.7], [1.5, 0.0], [0.0, 0.0], [3.0, 0.0]])
+    mvr = np.array([[math.inf, 0.7], [1.5, 0.0], [0.0, 0.0], [3.0, 0.0], [2.7, -0.6]])
     m = moving_margins(mvr, 3.0, 1.5)
-    assert m.tolist() == [0.7, -0.75, -1.5, 0.0]
+    # a late contact whose end stands deep in a person's way counts the depth
+    assert m.tolist() == pytest.approx([0.7, -0.75, -1.5, 0.0, -0.6])
+    m = m[:4]
     terms = [critics.moving_clearance(g, 1.5) for g in m]
     # a gap beats a contact at the horizon, which beats a sooner one
     assert terms[0] > terms[3] > terms[1] > terms[2] == -1.0

@@ -778,10 +778,13 @@ def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
     a contact). The curve is sampled at :data:`_KNOTS` + 1 knots, by rotation (one
     sine and cosine per candidate), and bounded by ``|p''| = |v omega|``. The discs
     grow until ``tg`` seconds (rounded up to a knot) and keep that radius after. With
-    ``stand`` the curve goes on beyond the horizon standing still at its end, for ever,
-    and ``gap`` is that extended trajectory's (the end point's least distance to each
-    disc's line from the horizon on): a curve that ends in a person's way scores no
-    gap even when the person reaches it after the horizon.
+    ``stand >= 0`` the curve goes on beyond the horizon standing still at its end, for
+    ever, against the discs grown for ``stand`` seconds, and ``gap`` is that extended
+    trajectory's: also at most the end point's least gap to each disc's line from the
+    horizon on, negative (down to ``-cap``) when the end point is that deep in a
+    person's way: a curve that ends there scores below one that only touches a person
+    late, even when the person reaches it after the horizon (slowing down in someone's
+    way is no way out).
     """
     n = cands.shape[0]
     out = np.empty((n, 2))
@@ -819,14 +822,14 @@ def moving_curves(cands: Any, holonomic: bool, x: float, y: float, th: float,
             py[j] = y + ln * (sh * ca + ch * sa)
         t, gap = _contact(x, y, ch, sh, v, w, np.inf, 0.0, tk, px, py, m, abs(v * w), mv,
                           tol, cap, tge)
-        if stand >= 0.0 and gap > 0.0:
+        if stand >= 0.0:
             ex = px[m]
             ey = py[m]
             for i in range(mv.shape[0]):
                 f = _chord_min(ex - mv[i, 0] - mv[i, 2] * horizon,
                                ey - mv[i, 1] - mv[i, 3] * horizon, -mv[i, 2], -mv[i, 3],
                                mv[i, 4] + mv[i, 5] * stand, 0.0, 1e9)
-                gap = min(gap, max(f, 0.0))
+                gap = min(gap, max(f, -cap))
         out[c, 0] = t
         out[c, 1] = gap
     return out
@@ -837,13 +840,15 @@ def moving_margins(mvr: Any, horizon: float, cap: float) -> Any:  # pragma: no c
     """The moving critic's input per candidate, from :func:`moving_curves`' ``(t, gap)``.
 
     The gap where the held curve touches no disc, else ``-cap (1 - t / horizon)``: a
-    contact at ``t`` (negative, the more so the sooner).
+    contact at ``t`` (negative, the more so the sooner), or the gap if that is lower
+    (the standing extension's, negative in a person's way).
     """
     n = mvr.shape[0]
     out = np.empty(n)
     for c in range(n):
         t = mvr[c, 0]
-        out[c] = mvr[c, 1] if t == np.inf else -cap * (1.0 - min(t, horizon) / horizon)
+        g = mvr[c, 1]
+        out[c] = g if t == np.inf else min(g, -cap * (1.0 - min(t, horizon) / horizon))
     return out
 
 
