@@ -545,6 +545,8 @@ def test_cli_no_path_budget_and_unsafe_start_exit_codes(tmp_path, capsys):
     ("- {radius: 0.2, start: [1, 1], velocity: [1, 0], colour: red}\n",
      ":1: moving[0].colour: unknown key"),
     ("just text\n", ":1: expected a list of moving discs"),
+    ("- radius: 0.2\n  waypoints: [[0.5, 2.0], [2.5, 2.0]]\n  speed: 0.4\n  behaviour: orca\n",
+     ":4: moving[0].behaviour: a disc that reacts has no trajectory known in advance"),
 ])
 def test_cli_bad_moving_files_name_file_line_and_field(tmp_path, capsys, text, where):
     f = write(tmp_path, "bad.yaml", text)
@@ -591,6 +593,19 @@ def test_the_navigator_plans_with_sipp_among_the_known_discs():
     r = sipp(space.inflated, s, g, scen.moving, robot_radius=scen.robot.radius + 0.1,
              speed=scen.robot.max_speed)
     assert np.allclose(run_.plans[0].path_xy, r.path_xy)
+
+
+def test_the_navigator_leaves_discs_that_react_to_the_controller():
+    from navlab.sim.navigator import Navigation
+    from navlab.sim.scenario import builtin_path, parse_scenario
+
+    p = builtin_path("crossing-timed")
+    text = p.read_text().replace("planner: {name: astar, margin: 0.1}",
+                                 "planner: {name: sipp, margin: 0.1}")
+    text = text.replace("mode: stop,", "mode: stop, behaviour: social-force,")
+    scen = parse_scenario(text, "crossing-reacting.yaml", base=p.parent)
+    nav = Navigation(scen)
+    assert nav.world.moving and nav.gp.moving == ()
 
 
 def test_scenarios_check_sipp_options():

@@ -520,7 +520,9 @@ class Navigation:
                                  scen.planner.replanner)
                    if scen.planner.name is not None else None)
         if self.gp is not None and self.gp.name == "sipp":  # the known trajectories (oracle)
-            self.gp.moving = world.moving
+            from navlab.sim.world import MovingDisc
+
+            self.gp.moving = tuple(m for m in world.moving if isinstance(m, MovingDisc))
             self.gp.options.setdefault("speed", scen.robot.max_speed)
         self.goal = scen.goal
         self.reach = scen.sensor.max_range

@@ -740,7 +740,8 @@ def load_moving(path: str | Path) -> tuple[MovingDisc, ...]:
     r"""Moving discs from a YAML file, in the syntax of a scenario's ``world.moving``.
 
     The file is a list of discs, a mapping with ``moving:`` (the list), or a whole
-    scenario (its ``world.moving``). ``navlab plan -a sipp --moving FILE`` reads it.
+    scenario (its ``world.moving``). ``navlab plan -a sipp --moving FILE`` reads it. The
+    discs move on known trajectories: one with a ``behaviour`` (it reacts) is refused.
 
     Raises
     ------
@@ -784,4 +785,9 @@ def load_moving(path: str | Path) -> tuple[MovingDisc, ...]:
                              "a mapping with moving:, or a scenario", line=1)
     if not isinstance(items, list):
         raise doc.error(key, "must be a list of moving discs")
-    return tuple(_field(doc, f"{key}[{i}]", _moving, it) for i, it in enumerate(items))
+    discs = tuple(_field(doc, f"{key}[{i}]", _moving, it) for i, it in enumerate(items))
+    for i, d in enumerate(discs):
+        if not isinstance(d, MovingDisc):
+            raise doc.error(f"{key}[{i}].behaviour", "a disc that reacts has no trajectory "
+                            "known in advance; give its waypoints or velocity alone")
+    return discs
