@@ -118,7 +118,10 @@ def run_world(seed: int, controller: str):
         blocks.append(union)
     scen = replace(scen, add=tuple(shapes), start=start, goal=goal,
                    heading=math.atan2(goal[1] - start[1], goal[0] - start[0]))
-    scen = scen.with_overrides(controller=controller)
+    # the Bugs' bounds are about a static world: no tracking (the tracker takes the part
+    # of an unmapped polygon that a robot following its boundary sees for a disc that
+    # slides with it, now and then, and the yield guard then brakes for it)
+    scen = scen.with_overrides(controller=controller, prediction="none")
     return simulate(scen, seed=seed), blocks, start, goal
 
 

@@ -109,10 +109,14 @@ class Perception:
         """Tell the predictor which tracks stand where the map had seen free space.
 
         A track counts when at least half of its returns (and two or more) land in cells
-        seen free (log-odds at most twice the miss's) before this scan.
+        seen free before this scan (log-odds at most twice the miss's: seen free in two
+        scans more than hit); the predictor needs that in three scans. And which tracks'
+        birth places the map has seen free since (log-odds below 0): only those may count
+        as moving on the distance they travelled.
         """
         owner = np.asarray(self.tracker.beam_track)
         if not owner.any():
+            self.predictor.left_its_origin([])
             return
         free = self.known.seen_free(self.known.hit_cells(scan))
         ids = owner[owner > 0]
@@ -121,6 +125,16 @@ class Perception:
         entered = uniq[(in_free >= 2) & (2 * in_free >= total)]
         if len(entered):
             self.predictor.entered_free_space(entered.tolist())
+        # whose birth place the map has seen free since (log-odds below 0)
+        tracks = [tr for tr in self.tracker.tracks if tr.confirmed]
+        if tracks:
+            f = self.known.frame
+            origins = np.array([f.cell_of(*tr.origin) for tr in tracks], dtype=np.int64)
+            vac = self.known.seen_free(origins, below=-1e-9)
+            self.predictor.left_its_origin([tr.id for tr, v in zip(tracks, vac, strict=True)
+                                            if v])
+        else:
+            self.predictor.left_its_origin([])
 
     def update(self, scan: Scan, t: float) -> tuple[Moving, NDArray[np.int64]]:
         """Take the scan taken at ``t``; returns the moving obstacles and the changed cells.

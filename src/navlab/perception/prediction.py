@@ -169,23 +169,44 @@ class TrackedPredictor:
         self.min_travel = float(min_travel)
         self._moving: set[int] = set()                       # ids found moving
         self._entered: set[int] = set()      # ids seen where the map had seen free space
+        self._entries: dict[int, int] = {}   # ... in how many scans
+        self.entries_needed = 3
+        self._vacated: set[int] | None = None  # ids whose birth place was seen free
+
+    def left_its_origin(self, ids: Any) -> None:
+        """Tracks whose birth place the known map has since seen free, this scan.
+
+        Without a map (``None`` ever given) every track may count as moving on
+        ``min_travel`` alone; with one, only these may: the centre fitted to an unmapped
+        wall's visible part lies inside the wall, where no beam passes, and the part
+        seems to slide as the robot drives past; a person's birth place is free once
+        they have walked on.
+        """
+        self._vacated = {int(i) for i in ids}
 
     def entered_free_space(self, ids: Any) -> None:
         """Tracks whose returns lie where the known map had seen free space, this scan.
 
-        Something standing where the robot saw nothing before has come there: such a
-        track needs no ``min_travel`` to count as moving (its speed must still pass the
-        tests). A person walking toward the robot is in space its beams crossed a moment
-        ago; an unmapped box's faces are in cells no beam ever crossed. (The perception
-        pipeline tells this from the log-odds map before the scan is written into it.)
+        Something standing where the robot saw nothing before has come there: a track
+        told so in three scans needs no ``min_travel`` to count as moving (its speed must
+        still pass the tests). A person walking toward the robot is in space its beams
+        crossed a moment ago; an unmapped box's faces are in cells no beam ever crossed.
+        (The perception pipeline tells this from the log-odds map before the scan is
+        written into it.)
         """
-        self._entered.update(int(i) for i in ids)
+        for i in ids:
+            n = self._entries.get(int(i), 0) + 1
+            self._entries[int(i)] = n
+            if n >= self.entries_needed:
+                self._entered.add(int(i))
 
     def moving_tracks(self) -> list[Any]:
         """The tracker's confirmed tracks that count as moving (see the parameters)."""
         out = []
         live = set()
+        alive = set()                            # tentative ones too
         for tr in self.tracker.tracks:
+            alive.add(tr.id)
             if not tr.confirmed:
                 continue
             live.add(tr.id)
@@ -196,8 +217,9 @@ class TrackedPredictor:
             s = tr.speed
             if s < self.min_speed:
                 continue
-            if (tr.id not in self._entered
-                    and math.hypot(tr.x - x0, tr.y - y0) < max(self.min_travel, 1.5 * tr.radius)):
+            if tr.id not in self._entered and (
+                    math.hypot(tr.x - x0, tr.y - y0) < max(self.min_travel, 1.5 * tr.radius)
+                    or (self._vacated is not None and tr.id not in self._vacated)):
                 continue
             # the variance of the speed along the velocity
             ux, uy = tr.vx / s, tr.vy / s
@@ -208,6 +230,7 @@ class TrackedPredictor:
                 out.append(tr)
         self._moving &= live                     # tracks deleted since are forgotten
         self._entered &= live
+        self._entries = {i: n for i, n in self._entries.items() if i in alive}
         return out
 
     def predict(self, t: float) -> Moving:

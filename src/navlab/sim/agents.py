@@ -39,7 +39,10 @@ from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
 
-__all__ = ["BEHAVIOURS", "DEFAULTS", "Agent", "ReactiveDisc"]
+__all__ = ["BEHAVIOURS", "DEFAULTS", "MODES", "Agent", "ReactiveDisc"]
+
+#: what a moving disc does at its last waypoint: round again, back, or stay
+MODES = ("loop", "bounce", "stop")
 
 #: the behaviours a moving disc may have instead of a schedule
 BEHAVIOURS = ("social-force", "orca")
@@ -96,8 +99,6 @@ class ReactiveDisc:
     def __init__(self, radius: float, waypoints: Sequence[Sequence[float]], speed: float, *,
                  mode: str = "loop", behaviour: str = "social-force", start_time: float = 0.0,
                  params: dict[str, float] | None = None) -> None:
-        from navlab.sim.world import MODES
-
         if behaviour not in BEHAVIOURS:
             raise InvalidOption(f"behaviour must be one of {', '.join(BEHAVIOURS)}, "
                                 f"got {behaviour!r}")

@@ -37,12 +37,13 @@ from navlab.geometry.sweep import (
     _first_contact_discs,
     _obstacle_distance,
 )
+from navlab.sim.agents import MODES as _MODES
 from navlab.sim.agents import ReactiveDisc
 
 __all__ = ["MODES", "Contact", "MovingDisc", "Shape", "World", "rasterize"]
 
 #: How a waypoint-following obstacle continues at its last waypoint.
-MODES = ("loop", "bounce", "stop")
+MODES = _MODES   # at the last waypoint: round again, back the way it came, or stay
 
 
 # --------------------------------------------------------------------- shapes
