@@ -988,16 +988,17 @@ def select_window(cands: Any, ev: Any, sc: Any, mvr: Any, holonomic: bool, x: fl
     ``sc`` is :func:`score_window`'s (column 0 static admissibility, 5 the score, 7 the
     score without the moving critic), ``mvr`` :func:`moving_curves`' widened to 4
     columns; both are completed in place. A candidate stays admissible if, held for
-    ``dt`` and braked, it touches no mover before it stops (:func:`brake_contact`,
-    written to ``mvr[:, 2]``; ``nan`` where not looked at). The best admissible
-    candidate is found best score first, ``_LAZY`` at a time (all of them with
-    ``full``): the same choice as checking all. ``status``: 0 the static DWA's choice,
-    1 another one (it yielded to a mover), 2 nothing admissible but some candidates
-    admissible for the static obstacles: among those, the one whose escape time
-    (``mvr[:, 3]``) is longest, ties by score, where the escape time is the later of its
-    braked trajectory's first contact within the horizon (stopped after braking) and
-    its held curve's first contact with anything; 3 nothing admissible at all
-    (``best = -1``).
+    ``dt`` and braked, it touches no mover before it stops, nor standing after until the
+    horizon (:func:`brake_contact` with ``_WHOLE``, written to ``mvr[:, 2]``; ``nan``
+    where not looked at). The best admissible candidate is found best score first,
+    ``_LAZY`` at a time (all of them with ``full``): the same choice as checking all.
+    ``status``: 0 the static DWA's choice, 1 another one (it yielded to a mover), 2
+    nothing admissible but some candidates admissible for the static obstacles: among
+    those, the one whose escape time (``mvr[:, 3]``, :func:`escape_contact`: its held
+    curve until the horizon or a static obstacle, then standing there, against the
+    movers on their lines without growth, counted up to ``_ESCAPE_HORIZONS`` horizons)
+    is longest, ties by score: a way out of every person's way first; 3 nothing
+    admissible at all (``best = -1``).
     """
     n = cands.shape[0]
     for c in range(n):

@@ -29,6 +29,21 @@ Each control period:
    radius, on its known map, since a target behind (or just past) a corner pulls it
    into the wall. If no
    sampled velocity is admissible the robot brakes.
+6. **Moving obstacles** (``obs.moving``, discs predicted at constant velocity with a
+   radius growing with the time ahead): each candidate's held curve is checked
+   against them in space-time (:func:`~navlab.local.dwa._kernels.moving_curves`). A
+   candidate stays admissible when, held for a period and braked, it meets no disc
+   grown as predicted until it stops, nor, standing after the stop until the
+   horizon, the disc on its line with the radius it had grown to at the stop
+   (passive safety, and no standing in a non-reactive person's way). The moving
+   critic (``moving_clearance``, both objectives) scores the held curve extended by
+   standing at its end for ever against the discs on their lines
+   (``moving_growth_time``, ``moving_stand``): its least gap, negative as deep as its
+   end stands in a person's way, or the time to its first contact (the sooner, the
+   worse), so that curves that get out of a person's way rank above slowing down in
+   it. When nothing is admissible the robot takes the way out that meets no person
+   on their line, or meets one latest
+   (:func:`~navlab.local.dwa._kernels.select_window`).
 """
 
 from __future__ import annotations
