@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
 
-__all__ = ["BEHAVIOURS", "DEFAULTS", "MODES", "Agent", "ReactiveDisc"]
+__all__ = ["BEHAVIOURS", "DEFAULTS", "MODES", "ReactiveDisc"]
 
 #: what a moving disc does at its last waypoint: round again, back, or stay
 MODES = ("loop", "bounce", "stop")

@@ -32,7 +32,7 @@ r"""What the velocity-obstacle controllers share: neighbours, preference, kinema
    :func:`~navlab.robot.model.apply_limits` does) and turns to face it. A
    differential drive cannot take an arbitrary ``v*``; it follows it as the
    differential-drive variants of ORCA do (Snape et al. 2010; Alonso-Mora et al.
-   2010): with ``e`` the heading error to ``v*``,
+   2010): with ``e`` the heading error to ``v*``::
 
        v = |v*| cos(e)  (0 when |e| >= 90 degrees),   omega = turn_gain * e,
 

@@ -1,6 +1,6 @@
 r"""ORCA's linear programs: the velocity nearest the preferred one within half-planes.
 
-The new velocity of ORCA (van den Berg, Guy, Lin and Manocha 2011, section 5.2) is
+The new velocity of ORCA (van den Berg, Guy, Lin and Manocha 2011, section 5.2) is::
 
     v_new = argmin |v - v_pref|  over  v with |v| <= r_max  and every half-plane,
 
