@@ -650,7 +650,8 @@ def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: f
                     return 0.0, 0.0
                 gap = 0.0
                 continue
-            lip = av + mv[i, 6] + g
+            # the gap's rate bound: the speeds, and the growth while the disc grows
+            lip = av + mv[i, 6] + (g if tg > 0.0 else 0.0)
             if sweep == 0:
                 gap = min(gap, fa)  # the gap at the start is a knot's too
             # no contact (sweep 0), no gap below the least so far (1) before t0
@@ -681,7 +682,7 @@ def _contact(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: f
                 fb = math.sqrt(dbx * dbx + dby * dby) - r - g * min(tb, tg)
                 if sweep == 0:
                     gap = min(gap, fb)  # an upper bound on the gap, for the second sweep
-                if fa + fb - lip * span < 2.0 * thr:
+                if fa + fb - (lip if gj > 0.0 else av + mv[i, 6]) * span < 2.0 * thr:
                     wx = (dbx - dax) / span
                     wy = (dby - day) / span
                     ra = rj + gj * ta
