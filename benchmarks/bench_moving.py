@@ -767,6 +767,48 @@ def machine() -> str:
             f"{platform.python_implementation()} {platform.python_version()}")
 
 
+def step_timings(repeat: int = 3) -> list[str]:
+    """Issue 26's speed targets: the DWA step among 10 predicted people, the tracker's scan.
+
+    The DWA: the ``crowd-10`` family's variant 0 with ``prediction: oracle`` (all ten
+    people predicted at every step, as ten confirmed tracks would be), each objective;
+    the median of the run's control steps over its first 20 s (the work's own time:
+    compilation apart), the median over ``repeat`` runs. The tracker: the 360-beam
+    scans that a tracked run of the same scene recorded, replayed through a fresh
+    :class:`~navlab.perception.tracking.Tracker`, the median time per scan (the first
+    ten scans, its warm-up, left out).
+    """
+    from navlab.perception.tracking import Tracker
+    from navlab.sim.navigator import simulate
+
+    base = to_scenario(generate("crowd-10", 0)).with_overrides(time_limit=20.0)
+    lines = []
+    for objective in ("classic", "global"):
+        scen = base.with_overrides(controller="dwa", controller_params={"objective": objective},
+                                   prediction="oracle")
+        meds = [simulate(scen, seed=0).compute_ms_median for _ in range(repeat)]
+        ms = statistics.median(meds)
+        lines.append(f"- DWA ({objective}) step among 10 predicted people: {ms:.3f} ms median "
+                     f"(target <= 1 ms: {'met' if ms <= 1.0 else 'NOT met'})")
+    run = simulate(base.with_overrides(controller="dwa"), seed=0, record=True,
+                   scan_every=base.sim.dt)
+    beams = len(run.frame_scans[0][1].ranges) if run.frame_scans else 0
+    per_scan = []
+    for _ in range(repeat):
+        tr = Tracker(base.known.occupancy, run.world.frame)
+        ts = []
+        for t, scan in run.frame_scans:
+            t0 = time.perf_counter()
+            tr.update(scan, t)
+            ts.append((time.perf_counter() - t0) * 1e3)
+        per_scan.append(statistics.median(ts[10:]) if len(ts) > 10 else math.nan)
+    ms = statistics.median(per_scan)
+    lines.append(f"- tracking, {beams} beams, {len(run.frame_scans)} scans among 10 people: "
+                 f"{ms:.3f} ms per scan median (target <= 0.3 ms: "
+                 f"{'met' if ms <= 0.3 else 'NOT met'})")
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--variants", type=int, default=50, help="per family (default 50)")
@@ -782,6 +824,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--json", dest="json_out", default=None, metavar="FILE")
     ap.add_argument("--quick", action="store_true", help="5 variants per family")
     ap.add_argument("--no-peer", action="store_true", help="leave IR-SIM out")
+    ap.add_argument("--no-timing", action="store_true",
+                    help="leave out the step-time targets (DWA step, tracker scan)")
     ap.add_argument("--irsim-mode", default="rvo", choices=("rvo", "hrvo", "vo"),
                     help="IR-SIM's rvo behaviour's variant (default rvo)")
     ap.add_argument("--irsim-walls", default="near", choices=("near", "all"),
@@ -868,6 +912,10 @@ def main(argv: list[str] | None = None) -> int:
         if peer:
             print(f"\n{peer_label}: {PEER_FIDELITY[fam]}")
         print(f"\n{targets(fam, sums, registry.names())}")
+    if not args.no_timing:
+        print("\n## step times\n")
+        for line in step_timings():
+            print(line)
     finished = machine()
     print(f"\nfinished {finished}; {len(tasks)} runs in {wall:.0f} s")
     if args.json_out:

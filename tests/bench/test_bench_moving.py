@@ -50,7 +50,8 @@ def test_a_tiny_run_prints_a_table_per_family_and_the_peer_as_not_installed(
     monkeypatch.setattr(bench, "irsim_installed", lambda: False)
     out_json = tmp_path / "m.json"
     code = bench.main(["--variants", "1", "--families", "crossing,crowd-5", "--controllers",
-                       "pure-pursuit", "--prediction", "oracle", "--json", str(out_json)])
+                       "pure-pursuit", "--prediction", "oracle", "--no-timing", "--json",
+                       str(out_json)])
     assert code == 0
     out = capsys.readouterr().out
     assert "## crossing (1 variants)" in out and "## crowd-5 (1 variants)" in out
@@ -66,3 +67,19 @@ def test_a_tiny_run_prints_a_table_per_family_and_the_peer_as_not_installed(
     for r in again:
         r.pop("step_ms")
     assert again[0] == again[1]
+
+
+def test_step_timings_print_the_dwa_and_tracker_targets_read_from_their_numbers():
+    import re
+
+    bench = load_bench()
+    lines = bench.step_timings(repeat=1)
+    assert len(lines) == 3
+    for line, limit in zip(lines, (1.0, 1.0, 0.3), strict=True):
+        m = re.search(r": ([0-9.]+) ms .*target <= ([0-9.]+) ms: (met|NOT met)\)$", line)
+        assert m, line
+        ms, target, verdict = float(m[1]), float(m[2]), m[3]
+        assert ms > 0 and target == limit
+        assert verdict == ("met" if ms <= limit else "NOT met")
+    assert "DWA (classic)" in lines[0] and "DWA (global)" in lines[1]
+    assert "360 beams" in lines[2]
