@@ -69,3 +69,45 @@ def test_the_known_map_as_the_source():
         PotentialController(ROBOT, {"source": "map", "combine": "sum"})
     with pytest.raises(InvalidOption, match="rho0"):
         PotentialController(ROBOT, {"rho0": 0.0})
+
+
+# ------------------------------------------------ Ge and Cui's goal beside an obstacle
+GOAL_BY_WALL = """
+map: {room: [6.0, 4.0], resolution: 0.1}
+world: {add: [{box: [4.7, 0.1, 5.0, 3.9]}]}
+start: [1.0, 2.0]
+goal: [4.35, 2.0]
+robot: {radius: 0.2, max_speed: 0.5}
+planner: {name: none}
+controller: {name: potential}
+sim: {time_limit: 40}
+"""
+
+
+def test_ge_and_cui_gradient_is_the_potentials_and_vanishes_at_the_goal():
+    from navlab.cspace.potential import PointObstacles, PotentialField
+
+    rng = np.random.default_rng(4)
+    obs = PointObstacles(rng.uniform(0, 4, (30, 2)))
+    f = PotentialField((2.0, 2.0), obs, eta=0.5, rho0=1.5, combine="sum", goal_power=2.0)
+    h = 1e-6
+    for x in rng.uniform(0.5, 3.5, (40, 2)):
+        num = [(f.value([x + e])[0] - f.value([x - e])[0]) / (2 * h)
+               for e in (np.array([h, 0.0]), np.array([0.0, h]))]
+        np.testing.assert_allclose(f.gradient([x])[0], num, rtol=1e-4, atol=1e-4)
+    # at the goal the repulsion and its gradient are 0, whatever is near
+    assert np.allclose(f.gradient([(2.0, 2.0)])[0], 0.0)
+    assert f.value([(2.0, 2.0)])[0] == 0.0
+
+
+def test_a_goal_beside_a_wall_is_reached_with_ge_and_cui_not_with_khatib():
+    from navlab.sim import parse_scenario, simulate
+
+    base = parse_scenario(GOAL_BY_WALL, "goal-by-wall.yaml")
+    khatib = simulate(base.with_overrides(controller="potential",
+                                          controller_params={"goal_power": 0.0},
+                                          planner="none"), seed=0)
+    assert khatib.reason == "stuck"
+    assert any(e["kind"] == "local minimum" for e in khatib.events)
+    ge_cui = simulate(base, seed=0)
+    assert ge_cui.success and ge_cui.collisions == 0, (ge_cui.reason, ge_cui.events[-2:])

@@ -32,10 +32,13 @@ Potentials and their gradients (vectorised over points, shape ``(n, 2)``):
 ``repulsive(rho, eta, rho0)`` / ``repulsive_gradient(rho, away, eta, rho0)``
     Khatib's FIRAS function: ``0.5 eta (1/rho - 1/rho0)^2`` within the influence
     distance ``rho0``, 0 beyond; gradient ``-eta (1/rho - 1/rho0) / rho^2 * away``.
-``PotentialField(goal, source, zeta=1, d_star=10, eta=100, rho0=5, combine="nearest")``
+``PotentialField(goal, source, zeta=1, d_star=10, eta=100, rho0=5, combine, goal_power)``
     The sum: ``value(x)``, ``gradient(x)``, ``force(x)`` (= ``-gradient``). With
     ``combine="sum"`` (point sources) every obstacle within ``rho0`` repels, as in
-    Khatib's paper; with ``"nearest"`` only the nearest one does.
+    Khatib's paper; with ``"nearest"`` (the default) only the nearest one does.
+    ``goal_power > 0`` (default 0):
+    Ge and Cui's repulsion that fades at the goal (a goal beside an obstacle stays
+    the minimum).
 
 Descent and local minima:
 
@@ -296,6 +299,15 @@ class PotentialField:
     combine : {"nearest", "sum"}
         Repulsion from the nearest obstacle only, or from every obstacle within ``rho0``
         (needs a source with ``within``, as :class:`PointObstacles` has).
+    goal_power : float, default 0
+        ``n`` of Ge and Cui's goal-non-reachable-with-obstacles-nearby fix (Ge and Cui,
+        "New potential functions for mobile robot path planning", IEEE Trans. Robotics
+        and Automation 16(5), 2000): the repulsion is multiplied by ``s^n``, with
+        ``s = min(d_goal / rho0, 1)``, so that it vanishes at the goal and the goal is
+        the potential's minimum even beside an obstacle (with Khatib's field, ``n = 0``,
+        a goal within ``rho0`` of an obstacle is pushed off the minimum). Beyond
+        ``rho0`` from the goal the field is Khatib's. The gradient gains
+        ``0.5 eta (1/rho - 1/rho0)^2 n s^(n-1) grad s``.
 
     Examples
     --------
@@ -311,6 +323,7 @@ class PotentialField:
     eta: float = 100.0
     rho0: float = 5.0
     combine: str = "nearest"
+    goal_power: float = 0.0
     _goal: NDArray[np.float64] = field(init=False, repr=False)
 
     def __post_init__(self) -> None:
@@ -319,11 +332,31 @@ class PotentialField:
             if isinstance(v, bool) or not isinstance(v, int | float) or not (
                     math.isfinite(v) and v > 0):
                 raise InvalidOption(f"{name} must be a positive number, got {v!r}")
+        gp = self.goal_power
+        if isinstance(gp, bool) or not isinstance(gp, int | float) or not (
+                math.isfinite(gp) and gp >= 0):
+            raise InvalidOption(f"goal_power must be a number >= 0, got {gp!r}")
         if self.combine not in ("nearest", "sum"):
             raise InvalidOption(f"unknown combine {self.combine!r}; choose one of nearest, sum")
         if self.combine == "sum" and not hasattr(self.source, "within"):
             raise InvalidOption("combine='sum' needs a source with within() (PointObstacles)")
         object.__setattr__(self, "_goal", np.asarray(self.goal, dtype=np.float64).reshape(2))
+
+    def _goal_factor(self, p: NDArray[np.float64]) -> tuple[NDArray[np.float64],
+                                                             NDArray[np.float64]]:
+        """``s^n`` and its gradient ``n s^(n-1) grad s`` at each point (see goal_power)."""
+        n = float(self.goal_power)
+        d = p - self._goal
+        dist = np.hypot(d[:, 0], d[:, 1])
+        s = np.minimum(dist / self.rho0, 1.0)
+        fac = s ** n if n > 0 else np.ones(len(p))
+        grad = np.zeros_like(p)
+        inside = (dist < self.rho0) & (dist > 0) & (n > 0)
+        if inside.any():
+            # grad s = (x - goal) / (d rho0)
+            grad[inside] = ((n * s[inside] ** (n - 1.0) / (dist[inside] * self.rho0))[:, None]
+                            * d[inside])
+        return fac, grad
 
     def value(self, x: ArrayLike) -> NDArray[np.float64]:
         """Total potential at each point."""
@@ -331,21 +364,33 @@ class PotentialField:
         u = attractive(p, self._goal, self.zeta, self.d_star)
         if self.combine == "sum":
             terms = self.source.within(p, self.rho0)
-            return u + np.array([repulsive(r, self.eta, self.rho0).sum() for r, _ in terms])
-        rho, _ = self.source.distance(p)
-        return u + repulsive(rho, self.eta, self.rho0)
+            rep = np.array([repulsive(r, self.eta, self.rho0).sum() for r, _ in terms])
+        else:
+            rho, _ = self.source.distance(p)
+            rep = repulsive(rho, self.eta, self.rho0)
+        if self.goal_power > 0:
+            rep = rep * self._goal_factor(p)[0]
+        return u + rep
 
     def gradient(self, x: ArrayLike) -> NDArray[np.float64]:
         """Gradient of the total potential at each point."""
         p = _pts(x)
         g = attractive_gradient(p, self._goal, self.zeta, self.d_star)
+        rep_g = np.zeros_like(p)
+        rep_u = np.zeros(len(p))
         if self.combine == "sum":
             for i, (r, a) in enumerate(self.source.within(p, self.rho0)):
                 if len(r):
-                    g[i] += repulsive_gradient(r, a, self.eta, self.rho0).sum(axis=0)
-            return g
-        rho, away = self.source.distance(p)
-        return g + repulsive_gradient(rho, away, self.eta, self.rho0)
+                    rep_g[i] = repulsive_gradient(r, a, self.eta, self.rho0).sum(axis=0)
+                    rep_u[i] = repulsive(r, self.eta, self.rho0).sum()
+        else:
+            rho, away = self.source.distance(p)
+            rep_g = repulsive_gradient(rho, away, self.eta, self.rho0)
+            rep_u = repulsive(rho, self.eta, self.rho0)
+        if self.goal_power > 0:
+            fac, dfac = self._goal_factor(p)
+            return g + fac[:, None] * rep_g + rep_u[:, None] * dfac
+        return g + rep_g
 
     def force(self, x: ArrayLike) -> NDArray[np.float64]:
         """The force on the robot: minus the gradient."""

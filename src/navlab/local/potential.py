@@ -21,6 +21,12 @@ speed proportional to the force's size (full speed from the size of the attracti
 half a metre from the goal, ``0.5 zeta``, up), through the shared heading controller and safety
 guard (:mod:`navlab.local.reactive`).
 
+**A goal beside an obstacle.** With Khatib's field the repulsion pushes the robot off
+a goal within ``rho0`` of an obstacle, and it stalls short of it. The repulsion here is
+multiplied by ``min(d_goal / rho0, 1)^goal_power`` (Ge and Cui 2000, default power 2),
+so that it fades at the goal, which stays the field's minimum; ``goal_power: 0`` is
+Khatib's field.
+
 **Local minima.** Where attraction and repulsion balance, the robot stops making
 way: it trembles or circles in place. When its last ``stall_time`` seconds of
 positions stay within ``stall_radius`` of their centroid
@@ -137,6 +143,7 @@ class PotentialController(Controller):
         "stall_radius": 0.25,
         "safety_margin": 0.03,
         "lookahead": 1.0,
+        "goal_power": 2.0,
     }
     choices: ClassVar[dict[str, tuple[str, ...]]] = {"combine": ("sum", "nearest"),
                                                      "source": ("scan", "map")}
@@ -150,6 +157,9 @@ class PotentialController(Controller):
                                     "nearest obstacle only; use combine: nearest with "
                                     "source: map")
             p["combine"] = "nearest"
+        if not p["goal_power"] >= 0:
+            raise InvalidOption("controller.params.goal_power must be a number >= 0, got "
+                                f"{p['goal_power']!r}")
         for k in ("zeta", "d_star", "eta", "rho0", "stall_time", "stall_radius"):
             if p[k] <= 0:
                 raise InvalidOption(f"controller.params.{k} must be a number > 0, got {p[k]!r}")
@@ -179,8 +189,11 @@ class PotentialController(Controller):
             if self._grid is None or self._grid[0] != v:
                 self._grid = (v, GridClearance(obs.known.grid))
             src = RimClearance(self._grid[1], self.robot.radius, obs.known.frame)
+        # Ge and Cui's fading repulsion only toward the real goal (a local goal on the
+        # path is no place to come to rest)
+        gp = p["goal_power"] if math.dist(tgt, self.goal) < 1e-9 else 0.0
         return PotentialField(tgt, src, zeta=p["zeta"], d_star=p["d_star"], eta=eta,
-                              rho0=p["rho0"], combine=p["combine"])
+                              rho0=p["rho0"], combine=p["combine"], goal_power=gp)
 
     def step(self, obs: Observation) -> Command:
         """One control period (see the module notes)."""
