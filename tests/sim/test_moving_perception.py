@@ -55,3 +55,34 @@ def test_a_bad_perception_block_is_named_with_its_line(block, where, words):
         parse_scenario(BASE + block + "\n", "s.yaml")
     msg = str(e.value)
     assert msg.startswith("s.yaml:4:") and where in msg and words in msg, msg
+
+
+DOOR_HELD = """\
+name: door-held
+map:
+  room: [8.0, 4.0]
+  resolution: 0.1
+  walls: [[3.9, 0.1, 4.1, 1.5], [3.9, 2.5, 4.1, 3.9]]
+world:
+  moving:
+    - {radius: 0.3, waypoints: [[4.0, 2.0], [4.0, 3.0], [7.0, 3.0]], speed: 0.4,
+       mode: stop, start_time: 12.0}
+robot: {radius: 0.2, max_speed: 0.5}
+start: [1.0, 2.0]
+goal: [7.0, 1.0]
+sim: {time_limit: 60}
+"""
+
+
+def test_waiting_is_a_plan_when_someone_stands_in_the_only_door():
+    """A person stands in the one door for 12 s, then walks out of it. Tracked, the
+    robot waits (a ``wait`` event) and goes through once it is free; blind to what
+    moves (prediction none) the same map has no path and the run ends so at 2 s."""
+    scen = parse_scenario(DOOR_HELD, "door-held.yaml")
+    run = simulate(scen, seed=0)
+    kinds = [e["kind"] for e in run.events]
+    assert "wait" in kinds and kinds.index("no path") < kinds.index("wait")
+    assert run.success and run.collisions == 0, (run.reason, run.events[-3:])
+    assert run.time_s > 12.0
+    blind = simulate(scen.with_overrides(prediction="none"), seed=0)
+    assert blind.reason == "no path" and blind.time_s <= 2.5

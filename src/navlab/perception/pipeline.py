@@ -13,8 +13,9 @@ r"""One scan in, the robot's picture of the world out: the known map and what mo
    ``2 noise + half a cell`` of a true moving disc): a person walking by leaves no
    trail of blocked cells;
 4. the observed cells that the moving discs (grown by half a cell) cover now are
-   cleared, so that what a moving obstacle's returns marked before it was known to
-   move (its first scans, while its track was tentative) goes again.
+   cleared, and when a track is first found moving, those its disc swept from its
+   birth place to where it is, so that what a moving obstacle's returns marked before
+   it was known to move (while its track was tentative, or while it stood) goes again.
 
 With ``prediction: none`` it is the known map alone, as before tracking.
 """
@@ -90,6 +91,7 @@ class Perception:
                 raise InvalidOption("prediction 'oracle' needs a world with moving_truth(t)")
             self.predictor = OraclePredictor(world)
         self.moving = Moving.empty()
+        self._cleared: set[int] = set()   # moving ids whose trail since birth was cleared
 
     def _moving_beams(self, scan: Scan, moving: Moving) -> NDArray[np.bool_] | None:
         """Which beams returned from a moving obstacle."""
@@ -149,8 +151,24 @@ class Perception:
         skip = self._moving_beams(scan, moving)
         changed = self.known.integrate(scan, skip)
         if len(moving):
-            cleared = self.known.clear_discs(moving.xy,
-                                             moving.radius + 0.5 * self.known.frame.res)
+            xy, rad = [moving.xy], [moving.radius + 0.5 * self.known.frame.res]
+            # a track just found moving: the cells it passed through since its birth
+            # (marked while it was not known to move) are cleared too
+            fresh = [k for k, i in enumerate(moving.ids.tolist()) if i not in self._cleared]
+            if fresh and self.tracker is not None:
+                origin = {tr.id: tr.origin for tr in self.tracker.tracks}
+                for k in fresh:
+                    i = int(moving.ids[k])
+                    if i not in origin or not np.isfinite(origin[i]).all():
+                        continue
+                    a, b = np.asarray(origin[i], dtype=np.float64), moving.xy[k]
+                    r = float(rad[0][k])
+                    n = max(int(np.ceil(np.hypot(*(b - a)) / max(0.5 * r, 1e-3))), 1)
+                    pts = a + (b - a) * (np.arange(n + 1) / n)[:, None]
+                    xy.append(pts)
+                    rad.append(np.full(n + 1, r))
+            self._cleared = set(moving.ids.tolist())
+            cleared = self.known.clear_discs(np.concatenate(xy), np.concatenate(rad))
             if len(cleared):
                 changed = _merge(changed, cleared)
         return moving, changed

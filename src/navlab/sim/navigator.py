@@ -19,7 +19,10 @@ of its scenario and seed:
 
 It stops when the goal is within ``goal_tolerance`` (``goal reached``), at a collision
 (``collision``, unless ``sim.on_collision: continue``), at ``sim.time_limit``
-(``time limit``), when no path exists for two seconds on end (``no path``), when the
+(``time limit``), when no path exists for two seconds on end (``no path``; but when
+there would be one without what the robot tracks, something that moves or a track
+standing in the way, it waits instead, with a ``wait`` event: for as long as it takes
+when the blocker moves, up to 20 s when it stands), when the
 robot makes no progress (``stuck``: three times with a planner, which re-plans in
 between; without a planner, a controller that judges its own progress, as the Bugs
 do when they go round an obstacle away from the goal, is stuck only when it stops
@@ -60,6 +63,7 @@ REASONS = ("goal reached", "collision", "time limit", "no path", "stuck", "goal 
 
 _NO_PATH_PATIENCE = 2.0   # seconds without any path before the run gives up
 _NO_PATH_RETRY = 0.5      # seconds between attempts while there is none
+_WAIT_STANDING = 20.0     # seconds to wait for a tracked thing standing in the way to go
 _REPLAN_PAUSE = 1.0       # seconds between re-plans asked for by the controller
 _MAX_STUCK = 3            # stuck events (each followed by a re-plan) before giving up
 
@@ -552,6 +556,7 @@ class Navigation:
         self.done = False
         self.reason = "time limit"
         self._no_path_since: float | None = None
+        self._waiting_for: str | None = None
         self._last_ctrl_replan = -math.inf
         self._want_replan: str | None = "initial" if self.gp is not None else None
         self._stuck_events = 0
@@ -666,6 +671,7 @@ class Navigation:
                 keep_scan = True
                 self._want_replan = None
                 if found:
+                    self._waiting_for = None
                     self.path, self.path_version = pxy, self.path_version + 1
                     self.cursor = PathCursor(pxy)
                     self._no_path_since = None
@@ -676,7 +682,19 @@ class Navigation:
                         self._no_path_since = t
                         self._log("no path", note)
                     if t - self._no_path_since >= _NO_PATH_PATIENCE:
-                        return "no path"
+                        # waiting is a plan: "no path" only when the map has none
+                        # without the things that may move (the tracks, the oracle's)
+                        blocker = self._way_blocked_by(state, goal)
+                        waited = t - self._no_path_since
+                        if blocker is None or (blocker == "standing"
+                                               and waited >= _WAIT_STANDING):
+                            return "no path"
+                        if self._waiting_for != blocker:
+                            self._waiting_for = blocker
+                            self._log("wait", "the way is blocked by something "
+                                      + ("that moves" if blocker == "moving" else
+                                         "tracked standing there (it may go)")
+                                      + "; waiting for it")
                     self._retry_at = t + _NO_PATH_RETRY
         if keep_scan:
             self.scans.append((t, scan))
@@ -751,6 +769,53 @@ class Navigation:
             self._want_replan = "stuck"
             self._best_progress, self._best_at = m, self.t
         return None
+
+    def _way_blocked_by(self, state: State, goal: tuple[float, float]) -> str | None:
+        """Whether a path would exist without what may move: ``moving``, ``standing``, None.
+
+        The known map with the cells under every predicted moving disc and every
+        confirmed track's disc (grown by a cell) cleared; A* on it grown by the robot's
+        radius. ``moving`` if it finds a path and a moving obstacle is predicted,
+        ``standing`` if only standing tracks were cleared, ``None`` if it finds none
+        (the static map has no way) or nothing was cleared.
+        """
+        import copy
+
+        from navlab.cspace import CSpace
+        from navlab.planners.api import plan
+
+        known = self.known
+        xy: list[tuple[float, float]] = []
+        rad: list[float] = []
+        moving = self.moving
+        for k in range(len(moving)):
+            xy.append((float(moving.xy[k, 0]), float(moving.xy[k, 1])))
+            rad.append(float(moving.radius[k]))
+        n_moving = len(xy)
+        tracker = self.perception.tracker
+        if tracker is not None:
+            for tr in tracker.tracks:
+                if tr.confirmed and int(tr.id) not in set(moving.ids.tolist()):
+                    xy.append((tr.x, tr.y))
+                    rad.append(tr.radius)
+        if not xy:
+            return None
+        k2 = copy.deepcopy(known)
+        res = known.frame.res
+        if not len(k2.clear_discs(xy, np.asarray(rad) + res)):
+            return None
+        space = CSpace(k2.grid, self.scen.robot.radius, edge_is_wall=True)
+        f = known.frame
+        s, g = f.cell_of(state.x, state.y), f.cell_of(*goal)
+        occ = space.inflated.occupancy
+        h, w = occ.shape
+        if not (0 <= s[0] < w and 0 <= s[1] < h and 0 <= g[0] < w and 0 <= g[1] < h):
+            return None
+        if occ[s[1], s[0]] or occ[g[1], g[0]]:
+            return None
+        if not plan(space.inflated, s, g, "astar").found:
+            return None
+        return "moving" if n_moving else "standing"
 
     def result(self) -> SimRun:
         """The run so far (complete once :attr:`done`)."""
