@@ -518,8 +518,11 @@ def run_navlab(spec: dict[str, Any], name: str, params: dict[str, Any], planner:
     scen = to_scenario(spec).with_overrides(controller=name, controller_params=dict(params),
                                             planner=planner)
     run = simulate(scen, seed=seed)
+    standing = [e for e in run.events if e["kind"] == "collision"
+                and e.get("robot_speed_m_s", 1.0) < 0.01]
     return {"success": bool(run.success), "reason": run.reason,
             "collisions": int(run.collisions), "time_s": float(run.time_s),
+            "hit_standing": bool(standing),
             "min_gap_m": float(run.min_clearance_m - run.radius),
             "step_ms": float(run.compute_ms_median)}
 
@@ -707,13 +710,14 @@ def summarize(runs: list[dict[str, Any]]) -> dict[str, Any]:
     ok = [r for r in runs if r["success"]]
     hit = sum(1 for r in runs if r["collisions"])
     others = Counter(r["reason"] for r in runs if not r["success"])
+    standing = sum(1 for r in runs if r.get("hit_standing"))
     gaps = [r["min_gap_m"] for r in runs if math.isfinite(r["min_gap_m"])]
     return {"runs": n, "collision_rate": hit / n if n else 0.0, "collided": hit,
             "success_rate": len(ok) / n if n else 0.0, "succeeded": len(ok),
             "time_s_median": statistics.median(r["time_s"] for r in ok) if ok else None,
             "min_gap_m_median": statistics.median(gaps) if gaps else None,
             "step_ms_median": statistics.median(r["step_ms"] for r in runs) if runs else None,
-            "not_arrived": dict(others)}
+            "not_arrived": dict(others), "hit_standing": standing}
 
 
 def _fmt(v: float | None, nd: int) -> str:
@@ -727,6 +731,8 @@ def table(family: str, rows: dict[str, dict[str, Any]], notes: dict[str, str]) -
     for name, sm in rows.items():
         n = sm["runs"]
         why = ", ".join(f"{k} {v}" for k, v in sorted(sm["not_arrived"].items())) or "–"
+        if sm.get("hit_standing"):
+            why += f" (hit standing still: {sm['hit_standing']})"
         out.append(f"| {name} | {100 * sm['collision_rate']:.0f}% ({sm['collided']}/{n}) | "
                    f"{100 * sm['success_rate']:.0f}% ({sm['succeeded']}/{n}) | "
                    f"{_fmt(sm['time_s_median'], 1)} | {_fmt(sm['min_gap_m_median'], 2)} | "

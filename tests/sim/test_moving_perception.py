@@ -86,3 +86,18 @@ def test_waiting_is_a_plan_when_someone_stands_in_the_only_door():
     assert run.time_s > 12.0
     blind = simulate(scen.with_overrides(prediction="none"), seed=0)
     assert blind.reason == "no path" and blind.time_s <= 2.5
+
+
+def test_a_collision_says_how_fast_the_robot_was_going():
+    import numpy as np
+
+    scen = load_scenario("crossing-timed").with_overrides(controller="pure-pursuit",
+                                                          prediction="none")
+    run = simulate(scen, seed=0)
+    (ev,) = [e for e in run.events if e["kind"] == "collision"]
+    tr = run.trajectory
+    k = int(np.searchsorted(tr[:, 0], ev["t"], side="right")) - 1
+    # the speed of the period in which it was hit: the trajectory's speed column there
+    # (the sample at the period's start or end)
+    near = np.abs(tr[max(k - 1, 0):k + 2, 4])
+    assert ev["robot_speed_m_s"] >= 0 and np.min(np.abs(near - ev["robot_speed_m_s"])) < 0.1

@@ -737,7 +737,7 @@ class Navigation:
             if not self.in_contact:
                 self.collisions += 1
                 self._log("collision", f"with a {hit_at.kind} obstacle",
-                          where=list(hit_at.where))
+                          where=list(hit_at.where), robot_speed_m_s=round(abs(speed), 6))
             self.in_contact = True
             new = integrate(robot, state, applied, hit_at.t)
             self.length += speed * hit_at.t
