@@ -200,8 +200,8 @@ def test_someone_walking_into_space_seen_free_counts_as_moving_before_min_travel
     origin = (1.0, 2.0)
     v = (-0.4, 0.0)
     rng1, rng2 = np.random.default_rng(2), np.random.default_rng(2)
-    per = Perception(_km(known), noise_std=0.01)
-    plain = Perception(_km(known), noise_std=0.01)
+    per = Perception(_km(known), noise_std=0.01, free_space_cue=True)
+    plain = Perception(_km(known), noise_std=0.01, free_space_cue=True)
     discs = _disc((4.75, 2.0), v)
     first = {}
     first_seen = None

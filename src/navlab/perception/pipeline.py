@@ -3,9 +3,9 @@ r"""One scan in, the robot's picture of the world out: the known map and what mo
 :class:`Perception` is what the navigator (or a real robot's node) calls once per scan:
 
 1. the tracker (with ``prediction: tracked``) takes the scan
-   (:meth:`~navlab.perception.tracking.Tracker.update`), and the tracks whose returns
-   stand where the log-odds map had seen free space are told to the predictor (they
-   came there: they count as moving without first travelling ``min_travel``);
+   (:meth:`~navlab.perception.tracking.Tracker.update`); the predictor is told which
+   tracks' birth places the map has since seen free (and, with ``free_space_cue``,
+   which stand where the log-odds map had seen free space);
 2. the predictor answers the moving obstacles now
    (:class:`~navlab.perception.prediction.Moving`);
 3. the scan is written into the known map, except the returns of the moving
@@ -52,6 +52,13 @@ class Perception:
         The tracked predictor's (:class:`~navlab.perception.prediction.TrackedPredictor`).
     noise_std : float
         The range noise, metres (the oracle's margin for a moving return).
+    free_space_cue : bool, default False
+        Let a track that stands where the log-odds map had seen free space count as
+        moving before it has travelled ``min_travel`` (a person walking at the robot is
+        found moving about a second sooner). Off by default: an obstacle put down in
+        free space while the robot drives (a wall drawn in the playground) came there
+        too, and its visible part, seeming to slide as the robot moves, was taken for a
+        mover.
 
     Examples
     --------
@@ -70,13 +77,14 @@ class Perception:
     def __init__(self, known: KnownMap, *, prediction: str = "tracked", world: Any = None,
                  tracker: Mapping[str, Any] | None = None, min_speed: float = 0.1,
                  horizon: float = 3.0, max_growth: float = 0.3, min_travel: float = 0.5,
-                 noise_std: float = 0.0) -> None:
+                 noise_std: float = 0.0, free_space_cue: bool = False) -> None:
         if prediction not in PREDICTIONS:
             raise InvalidOption(f"prediction must be one of {', '.join(PREDICTIONS)}, "
                                 f"got {prediction!r}")
         self.known = known
         self.prediction = prediction
         self.noise_std = float(noise_std)
+        self.free_space_cue = bool(free_space_cue)
         self.tracker: Any = None
         self.predictor: Any = None
         if prediction == "tracked":
@@ -125,7 +133,7 @@ class Perception:
         uniq, total = np.unique(ids, return_counts=True)
         in_free = np.array([int(np.count_nonzero(free[owner == u])) for u in uniq])
         entered = uniq[(in_free >= 2) & (2 * in_free >= total)]
-        if len(entered):
+        if len(entered) and self.free_space_cue:
             self.predictor.entered_free_space(entered.tolist())
         # whose birth place the map has seen free since (log-odds below 0)
         tracks = [tr for tr in self.tracker.tracks if tr.confirmed]
