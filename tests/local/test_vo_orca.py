@@ -291,12 +291,16 @@ def test_a_crossing_disc_the_chosen_velocity_is_outside_its_velocity_obstacle(cl
     # the robot at 0.5 m/s towards +x and a disc at 0.5 m/s towards +y meet at (6, 5) in 2 s
     state = State(5.0, 5.0, 0.0, v=0.5, vx=0.5, vy=0.0)
     mv = moving([(6.0, 4.0)], [(0.0, 0.5)], 0.3, growth)
-    c, _obs, v, pref, _info = _choice(cls, AGILE, state, mv)
-    R = 0.3 + AGILE.radius + c.params["safety_margin"]
-    tau = c.params["time_horizon"]
-    p = mv.xy[0] - (state.x, state.y)
-    assert meets_growing_disc(p, np.array(pref) - mv.v[0], R, growth, tau)
-    assert not meets_growing_disc(p, v - mv.v[0], R, growth, tau)
+    for growth_time, g in ((3.0, growth), (1.0, growth / 3.0)):
+        # growth_time = the horizon: the prediction's growth as it is; the default 1 s:
+        # a third of it, spread over the 3 s horizon
+        c, _obs, v, pref, _info = _choice(cls, AGILE, state, mv, growth_time=growth_time)
+        R = 0.3 + AGILE.radius + c.params["safety_margin"]
+        tau = c.params["time_horizon"]
+        assert tau == 3.0
+        p = mv.xy[0] - (state.x, state.y)
+        assert meets_growing_disc(p, np.array(pref) - mv.v[0], R, g, tau)
+        assert not meets_growing_disc(p, v - mv.v[0], R, g, tau)
 
 
 def test_vo_picks_the_free_reachable_velocity_nearest_the_preferred_one():

@@ -14,7 +14,9 @@ r"""What the velocity-obstacle controllers share: neighbours, preference, kinema
 
    * the moving obstacles of ``Observation.moving``, carried to the observation's
      time: ``R`` = their radius + the robot's + ``safety_margin``, growing at their
-     ``growth``, horizon ``time_horizon``; those that cannot come within reach in
+     ``growth`` times ``min(1, growth_time / time_horizon)`` (the growth of the first
+     ``growth_time`` seconds, default 1, spread over the horizon), horizon
+     ``time_horizon``; those that cannot come within reach in
      that time, even at the robot's top speed, are left out;
    * the static obstacles within ``max speed * time_horizon_static + R`` of the
      robot: with ``static: map`` the nearest point of each blocked cell of the known
@@ -77,6 +79,7 @@ __all__ = ["COMMON_DEFAULTS", "Neighbours", "VelocityController", "follow", "map
 COMMON_DEFAULTS: dict[str, Any] = {
     "time_horizon": 3.0,
     "time_horizon_static": 1.0,
+    "growth_time": 1.0,
     "safety_margin": 0.05,
     "speed": 0.0,
     "lookahead": 1.0,
@@ -223,6 +226,11 @@ def neighbours(obs: Observation, robot: RobotSpec, params: dict[str, Any]) -> Ne
         near = (np.hypot(rel_m[:, 0], rel_m[:, 1]) - big - mv.growth * tau
                 <= (vmax + speed) * tau)
         rel_m, vel_m, big, g_m = rel_m[near], vel_m[near], big[near], mv.growth[near]
+        # the prediction's growth, spread over the horizon as if it stopped after
+        # growth_time seconds: at the full growth for the whole horizon (0.3 m/s from a
+        # tracked person, 0.9 m in 3 s) a person fills a 2 m corridor and every forward
+        # velocity is blocked
+        g_m = g_m * min(1.0, params["growth_time"] / tau)
     else:
         xy, rad = np.zeros((0, 2)), np.zeros(0)
         rel_m, vel_m, big, g_m = np.zeros((0, 2)), np.zeros((0, 2)), np.zeros(0), np.zeros(0)
@@ -324,6 +332,9 @@ class VelocityController(Controller):
             if self.params[key] <= 0:
                 raise InvalidOption(f"controller.params.{key} must be a number > 0, "
                                     f"got {self.params[key]!r}")
+        if not self.params["growth_time"] >= 0:
+            raise InvalidOption("controller.params.growth_time must be a number >= 0, "
+                                f"got {self.params['growth_time']!r}")
         self.reset((0.0, 0.0), State(0.0, 0.0, 0.0))
 
     def reset(self, goal: tuple[float, float], state: State) -> None:
