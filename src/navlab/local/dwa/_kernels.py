@@ -878,13 +878,7 @@ def brake_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: f
     t_end = min(dt + ts, horizon)
     best = np.inf
     if t_end > 0.0:
-        m = max(1, math.ceil(t_end * _KNOTS / horizon - 1e-9))
-        tk = np.empty(m + 1)
-        px = np.empty(m + 1)
-        py = np.empty(m + 1)
-        for j in range(m + 1):
-            tk[j] = t_end * j / m
-            px[j], py[j] = _point(x, y, ch, sh, v, w, dt, ts, tk[j])
+        tk, px, py, m = _knots(x, y, ch, sh, v, w, dt, ts, t_end, horizon)
         k2 = av * abs(w) + (av / ts if ts > 0.0 else 0.0)
         best = _contact(x, y, ch, sh, v, w, dt, ts, tk, px, py, m, k2, mv, tol, 0.0,
                         np.inf)[0]
@@ -892,8 +886,39 @@ def brake_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: f
         return best
     # standing still at the stop: each disc on its line, its radius frozen there
     ex, ey = _point(x, y, ch, sh, v, w, dt, ts, t_end)
-    vx0 = v * ch
-    vy0 = v * sh
+    return _standing_contact(x, y, ex, ey, v * ch, v * sh, t_end, mv, 1.0, horizon - t_end)
+
+
+@njit(cache=True, nogil=True)
+def _knots(x: float, y: float, ch: float, sh: float, v: float, w: float, dt: float,
+           ts: float, t_end: float, horizon: float) -> Any:  # pragma: no cover - compiled
+    """The curve (held ``dt``, braked in ``ts``) at ``m + 1`` knots over ``[0, t_end]``.
+
+    Returns ``tk, px, py, m``: as many knots per second as :data:`_KNOTS` per horizon.
+    """
+    m = max(1, math.ceil(t_end * _KNOTS / horizon - 1e-9))
+    tk = np.empty(m + 1)
+    px = np.empty(m + 1)
+    py = np.empty(m + 1)
+    for j in range(m + 1):
+        tk[j] = t_end * j / m
+        px[j], py[j] = _point(x, y, ch, sh, v, w, dt, ts, tk[j])
+    return tk, px, py, m
+
+
+@njit(cache=True, nogil=True)
+def _standing_contact(x: float, y: float, ex: float, ey: float, vx0: float, vy0: float,
+                      t_end: float, mv: Any, grown: float,
+                      span: float) -> float:  # pragma: no cover - compiled
+    """The first time a disc on its line meets the robot standing at ``(ex, ey)``.
+
+    The robot stands there from ``t_end`` for ``span`` seconds; each disc of ``mv`` keeps
+    its velocity, with the radius it had grown to at ``t_end`` (``grown`` 1) or its
+    nominal one (``grown`` 0). A disc the robot is already in at the start, ``(x, y)``
+    moving at ``(vx0, vy0)``, and not closing in on, is skipped (as :func:`_contact`
+    has it). ``inf``: none.
+    """
+    best = np.inf
     for i in range(mv.shape[0]):
         qx = mv[i, 0]
         qy = mv[i, 1]
@@ -903,15 +928,14 @@ def brake_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: f
         dx0 = x - qx
         dy0 = y - qy
         if math.sqrt(dx0 * dx0 + dy0 * dy0) <= r and dx0 * (vx0 - ux) + dy0 * (vy0 - uy) >= 0.0:
-            continue  # already in it and not closing in: as _contact has it
+            continue
         s = _chord_root(ex - qx - ux * t_end, ey - qy - uy * t_end, -ux, -uy,
-                        r + mv[i, 5] * t_end, 0.0, horizon - t_end)
+                        r + grown * mv[i, 5] * t_end, 0.0, span)
         if s >= 0.0:
             best = min(best, t_end + s)
     return best
 
 
-_WHOLE = True
 #: An escape's contact times count up to this many horizons (later ones are equal).
 _ESCAPE_HORIZONS = 4.0
 
@@ -935,13 +959,7 @@ def escape_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: 
     t_end = min(horizon, t_static)
     best = np.inf
     if t_end > 0.0 and v != 0.0:
-        m = max(1, math.ceil(t_end * _KNOTS / horizon - 1e-9))
-        tk = np.empty(m + 1)
-        px = np.empty(m + 1)
-        py = np.empty(m + 1)
-        for j in range(m + 1):
-            tk[j] = t_end * j / m
-            px[j], py[j] = _point(x, y, ch, sh, v, w, np.inf, 0.0, tk[j])
+        tk, px, py, m = _knots(x, y, ch, sh, v, w, np.inf, 0.0, t_end, horizon)
         best = _contact(x, y, ch, sh, v, w, np.inf, 0.0, tk, px, py, m, abs(v * w), mv,
                         tol, 0.0, 0.0)[0]
     else:
@@ -949,22 +967,7 @@ def escape_contact(cands: Any, c: int, holonomic: bool, x: float, y: float, th: 
     if best < np.inf:
         return best
     ex, ey = _point(x, y, ch, sh, v, w, np.inf, 0.0, t_end)
-    vx0 = v * ch
-    vy0 = v * sh
-    for i in range(mv.shape[0]):
-        qx = mv[i, 0]
-        qy = mv[i, 1]
-        ux = mv[i, 2]
-        uy = mv[i, 3]
-        r = mv[i, 4]
-        dx0 = x - qx
-        dy0 = y - qy
-        if math.sqrt(dx0 * dx0 + dy0 * dy0) <= r and dx0 * (vx0 - ux) + dy0 * (vy0 - uy) >= 0.0:
-            continue  # already in it and not closing in: as _contact has it
-        s = _chord_root(ex - qx - ux * t_end, ey - qy - uy * t_end, -ux, -uy, r, 0.0, 1e9)
-        if s >= 0.0:
-            best = min(best, t_end + s)
-    return best
+    return _standing_contact(x, y, ex, ey, v * ch, v * sh, t_end, mv, 0.0, 1e9)
 
 
 @njit(cache=True, nogil=True)
@@ -990,7 +993,7 @@ def select_window(cands: Any, ev: Any, sc: Any, mvr: Any, holonomic: bool, x: fl
     score without the moving critic), ``mvr`` :func:`moving_curves`' widened to 4
     columns; both are completed in place. A candidate stays admissible if, held for
     ``dt`` and braked, it touches no mover before it stops, nor standing after until the
-    horizon (:func:`brake_contact` with ``_WHOLE``, written to ``mvr[:, 2]``; ``nan``
+    horizon (:func:`brake_contact` with ``whole``, written to ``mvr[:, 2]``; ``nan``
     where not looked at). The best admissible candidate is found best score first,
     ``_LAZY`` at a time (all of them with ``full``): the same choice as checking all.
     ``status``: 0 the static DWA's choice, 1 another one (it yielded to a mover), 2
@@ -1019,7 +1022,7 @@ def select_window(cands: Any, ev: Any, sc: Any, mvr: Any, holonomic: bool, x: fl
         if c < 0:
             break
         t = brake_contact(cands, c, holonomic, x, y, th, dt, horizon, max_accel, max_alpha,
-                          mv, tol, _WHOLE)
+                          mv, tol, True)
         mvr[c, 2] = t
         if t == np.inf:
             best = c
@@ -1032,7 +1035,7 @@ def select_window(cands: Any, ev: Any, sc: Any, mvr: Any, holonomic: bool, x: fl
         for c in range(n):
             if sc[c, 0] > 0.5:
                 t = brake_contact(cands, c, holonomic, x, y, th, dt, horizon, max_accel,
-                                  max_alpha, mv, tol, _WHOLE)
+                                  max_alpha, mv, tol, True)
                 mvr[c, 2] = t
                 if t < np.inf:
                     sc[c, 0] = 0.0
