@@ -236,11 +236,17 @@ def _crossing(rng: np.random.Generator, name: str) -> dict[str, Any]:
                  start, goal, 60)
 
 
-def _head_on(rng: np.random.Generator, name: str) -> dict[str, Any]:
-    W = round(rng.uniform(12.0, 16.0), 1)
-    inner = round(rng.uniform(1.8, 2.4), 1)
+def _corridor(rng: np.random.Generator, length: tuple[float, float],
+              width: tuple[float, float]) -> tuple[float, float, float, float]:
+    """A corridor's outer length ``W``, inner width, outer height ``H`` and mid-line (m)."""
+    W = round(rng.uniform(*length), 1)
+    inner = round(rng.uniform(*width), 1)
     H = inner + 2 * RES
-    yc = H / 2
+    return W, inner, H, H / 2
+
+
+def _head_on(rng: np.random.Generator, name: str) -> dict[str, Any]:
+    W, inner, H, yc = _corridor(rng, (12.0, 16.0), (1.8, 2.4))
     vmax = ROBOT["max_speed"]
     start, goal = np.array([1.0, yc]), np.array([W - 1.0, yc])
     radius = rng.uniform(0.2, 0.3)
@@ -257,10 +263,7 @@ def _head_on(rng: np.random.Generator, name: str) -> dict[str, Any]:
 
 
 def _overtake(rng: np.random.Generator, name: str) -> dict[str, Any]:
-    W = round(rng.uniform(14.0, 18.0), 1)
-    inner = round(rng.uniform(2.4, 3.0), 1)
-    H = inner + 2 * RES
-    yc = H / 2
+    W, inner, H, yc = _corridor(rng, (14.0, 18.0), (2.4, 3.0))
     vmax = ROBOT["max_speed"]
     start, goal = np.array([1.0, yc]), np.array([W - 3.0, yc])
     radius = rng.uniform(0.2, 0.3)

@@ -40,6 +40,18 @@ __all__ = ["KnownMap"]
 
 
 @njit(cache=True, nogil=True)
+def _append(rows: Any, n: int, i: int, j: int) -> Any:  # pragma: no cover
+    """``rows`` with ``(i, j)`` written at row ``n`` (a copy twice as long when full)."""
+    if n == rows.shape[0]:
+        grown = np.empty((2 * n + 256, 2), dtype=np.int64)
+        grown[:n] = rows[:n]
+        rows = grown
+    rows[n, 0] = i
+    rows[n, 1] = j
+    return rows
+
+
+@njit(cache=True, nogil=True)
 def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: bool,
             seg: Any, hit: Any, clear_to: Any, explain_from: Any, known: Any, cells: Any,
             tin: Any, tout: Any, l_hit: float, l_miss: float, lo: float,
@@ -54,9 +66,8 @@ def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: 
     """
     h, w = static.shape
     mark = np.zeros(seg.shape[0], dtype=np.bool_)
-    touched = np.empty((0, 2), dtype=np.int64)
+    touched = np.empty((256, 2), dtype=np.int64)
     nt = 0
-    cap = 0
     for k in range(seg.shape[0]):
         n, _ = _walk(seg[k, 0], seg[k, 1], seg[k, 2], seg[k, 3], False, EPS, static, False,
                      False, cells, tin, tout)
@@ -66,13 +77,7 @@ def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: 
             inside = 0 <= i < w and 0 <= j < h
             if tout[m] <= clear_to[k] and inside and stamp[j, i] == 0:
                 stamp[j, i] = 1
-                if nt == cap:
-                    cap = 2 * cap + 256
-                    grown = np.empty((cap, 2), dtype=np.int64)
-                    grown[:nt] = touched[:nt]
-                    touched = grown
-                touched[nt, 0] = i
-                touched[nt, 1] = j
+                touched = _append(touched, nt, i, j)
                 nt += 1
                 if clear_static:
                     static[j, i] = False
@@ -84,13 +89,7 @@ def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: 
             i, j = hit[k, 0], hit[k, 1]
             if 0 <= i < w and 0 <= j < h:
                 if stamp[j, i] == 0:
-                    if nt == cap:
-                        cap = 2 * cap + 256
-                        grown = np.empty((cap, 2), dtype=np.int64)
-                        grown[:nt] = touched[:nt]
-                        touched = grown
-                    touched[nt, 0] = i
-                    touched[nt, 1] = j
+                    touched = _append(touched, nt, i, j)
                     nt += 1
                 stamp[j, i] = 2
     for q in range(nt):

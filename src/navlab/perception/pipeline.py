@@ -115,36 +115,35 @@ class Perception:
         tol = 2.0 * self.noise_std + 0.5 * self.known.frame.res
         return hit & (d <= moving.radius[None, :] + tol).any(axis=1)
 
-    def _free_space_entries(self, scan: Scan) -> None:
-        """Tell the predictor which tracks stand where the map had seen free space.
+    def _tell_predictor(self, scan: Scan) -> None:
+        """Tell the predictor which tracks' birth places the map has seen free since.
 
-        A track counts when at least half of its returns (and two or more) land in cells
-        seen free before this scan (log-odds at most twice the miss's: seen free in two
-        scans more than hit); the predictor needs that in three scans. And which tracks'
-        birth places the map has seen free since (log-odds below 0): only those may count
-        as moving on the distance they travelled.
+        Log-odds below 0 there: only those tracks may count as moving on the distance
+        they travelled. With ``free_space_cue``, also which tracks stand where the map
+        had seen free space: at least half of their returns (and two or more) land in
+        cells seen free before this scan (log-odds at most twice the miss's: seen free
+        in two scans more than hit); the predictor needs that in three scans. Nothing
+        is told when no return of this scan went to a track.
         """
         owner = np.asarray(self.tracker.beam_track)
         if not owner.any():
             self.predictor.left_its_origin([])
             return
-        free = self.known.seen_free(self.known.hit_cells(scan))
-        ids = owner[owner > 0]
-        uniq, total = np.unique(ids, return_counts=True)
-        in_free = np.array([int(np.count_nonzero(free[owner == u])) for u in uniq])
-        entered = uniq[(in_free >= 2) & (2 * in_free >= total)]
-        if len(entered) and self.free_space_cue:
-            self.predictor.entered_free_space(entered.tolist())
-        # whose birth place the map has seen free since (log-odds below 0)
+        if self.free_space_cue:
+            free = self.known.seen_free(self.known.hit_cells(scan))
+            uniq, total = np.unique(owner[owner > 0], return_counts=True)
+            in_free = np.array([int(np.count_nonzero(free[owner == u])) for u in uniq])
+            entered = uniq[(in_free >= 2) & (2 * in_free >= total)]
+            if len(entered):
+                self.predictor.entered_free_space(entered.tolist())
         tracks = [tr for tr in self.tracker.tracks if tr.confirmed]
+        vacated = []
         if tracks:
             f = self.known.frame
             origins = np.array([f.cell_of(*tr.origin) for tr in tracks], dtype=np.int64)
-            vac = self.known.seen_free(origins, below=-1e-9)
-            self.predictor.left_its_origin([tr.id for tr, v in zip(tracks, vac, strict=True)
-                                            if v])
-        else:
-            self.predictor.left_its_origin([])
+            seen = self.known.seen_free(origins, below=-1e-9)
+            vacated = [tr.id for tr, v in zip(tracks, seen, strict=True) if v]
+        self.predictor.left_its_origin(vacated)
 
     def update(self, scan: Scan, t: float) -> tuple[Moving, NDArray[np.int64]]:
         """Take the scan taken at ``t``; returns the moving obstacles and the changed cells.
@@ -153,7 +152,7 @@ class Perception:
         """
         if self.tracker is not None:
             self.tracker.update(scan, t)
-            self._free_space_entries(scan)
+            self._tell_predictor(scan)
         moving = self.predictor.predict(t) if self.predictor is not None else Moving.empty(t)
         self.moving = moving
         skip = self._moving_beams(scan, moving)

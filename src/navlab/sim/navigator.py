@@ -794,8 +794,9 @@ class Navigation:
         n_moving = len(xy)
         tracker = self.perception.tracker
         if tracker is not None:
+            predicted = set(moving.ids.tolist())
             for tr in tracker.tracks:
-                if tr.confirmed and int(tr.id) not in set(moving.ids.tolist()):
+                if tr.confirmed and int(tr.id) not in predicted:
                     xy.append((tr.x, tr.y))
                     rad.append(tr.radius)
         if not xy:

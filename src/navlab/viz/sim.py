@@ -311,7 +311,7 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
                                   label=f"{run.controller}"
                                   + (f" + {run.planner}" if run.planner != "none" else "")
                                   + f" (seed {run.seed}): {run.reason}"))
-    for run, col in zip(items, colors, strict=True):
+    for n_run, (run, col) in enumerate(zip(items, colors, strict=True)):
         tr = run.trajectory
         end = tr[-1]
         ax.add_patch(Circle((end[1], end[2]), run.radius, fill=False,
@@ -328,7 +328,7 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
                         ax.add_patch(Circle((q[0], q[1]), m.radius, fill=False, lw=1.4,
                                             ls="--", ec=col, zorder=6))
                     ax.annotate(f"{ev['t']:.1f} s", (tr[k, 1], tr[k, 2]),
-                                xytext=(6, 6), textcoords="offset points", color=col,
+                                xytext=(6, 6 + 11 * n_run), textcoords="offset points", color=col,
                                 fontsize=font_pt(fig, 8), zorder=8)
     # moving obstacles: their tracks over the run and where they are at its end
     w = first.world
