@@ -252,12 +252,8 @@ class KnownMap:
         explain = np.where(hit, np.maximum(np.where(hit, scan.ranges, 0.0) - 2.0 * d, 0.0) / safe,
                            2.0)
         # the marked cell: just beyond the return, inside the surface it hit
-        mark_at = np.where(hit, scan.ranges + d, 0.0)
-        hx = ox + mark_at * np.cos(a)
-        hy = oy + mark_at * np.sin(a)
-        cells_hit = np.stack([np.floor((hx - f.ox) / f.res),
-                              f.height - 1 - np.floor((hy - f.oy) / f.res)], axis=1)
-        cells_hit = np.where((hit & ~noskip)[:, None], cells_hit, -1).astype(np.int64)
+        cells_hit = self.hit_cells(scan)
+        cells_hit[noskip] = -1
         cap = 8 * (int(np.max(length)) + 4)
         if self._buf.shape[0] < cap:
             self._buf = np.empty((cap, 2), dtype=np.int64)
