@@ -129,6 +129,13 @@ class DWA(Controller):
     contact_tolerance : float
         Seconds: the times of contact with moving obstacles are exact to this (never
         later than the true contact).
+    stall_time : float
+        Seconds (``classic`` only; 0: never). Fox et al.'s objective has a local
+        minimum beside an obstacle's corner: every curve toward the target gives up
+        more clearance than it gains in speed, and standing still (whose curve meets
+        nothing) scores best. After standing this long by its own choice, with no
+        moving obstacle in the window, the robot takes the best admissible curve that
+        moves, until it has gone 0.3 m (a ``stall`` event says so).
     """
 
     name: ClassVar[str] = "dwa"
@@ -157,6 +164,7 @@ class DWA(Controller):
         "contact_tolerance": 1e-6,
         "moving_growth_time": 0.0,
         "moving_stand": 0.0,
+        "stall_time": 1.0,
     }
     choices: ClassVar[dict[str, tuple[str, ...]]] = {"objective": ("classic", "global")}
 
@@ -179,6 +187,9 @@ class DWA(Controller):
                  if self.params["objective"] == "classic" else ("vel", "nf", "dnf", "goal"))
         self._names = names
         self._weights = np.array([float(self.params[k]) for k in names])
+        self._stalled = 0.0                        # seconds standing by its own choice
+        self._unstall_from: tuple[float, float] | None = None
+        self.unstalls = 0
 
     # ------------------------------------------------------------------ pieces
     def obstacles(self, obs: Observation) -> tuple[np.ndarray, np.ndarray]:
@@ -347,6 +358,8 @@ class DWA(Controller):
         if k < 0:
             k = len(cands) - 1  # nothing admissible: brake
             self.braked += 1
+        elif self.params["objective"] == "classic" and self.params["stall_time"] > 0:
+            k = self._unstall(obs, cands, sc, k, len(mv))
         if self.record:
             self.last_debug = {"candidates": cands, "admissible": sc[:, 0] > 0.5,
                                "chosen": k, "horizon": self.params["horizon"],
@@ -366,6 +379,42 @@ class DWA(Controller):
             return Command(v=sp, omega=om, vx=float(c[0]), vy=float(c[1]))
         return Command(v=float(c[0]), omega=float(c[1]))
 
+    def _unstall(self, obs: Observation, cands: np.ndarray, sc: np.ndarray, k: int,
+                 movers: int) -> int:
+        """The candidate to command instead of ``k`` when the robot stalls (``stall_time``)."""
+        st = obs.state
+        c = cands[k]
+        if self.robot.holonomic:
+            standing = math.hypot(c[0], c[1]) < 1e-9
+            moving_now = math.hypot(st.vx, st.vy) > 1e-3
+            goes = np.hypot(cands[:, 0], cands[:, 1]) > 1e-9
+        else:
+            standing = abs(c[0]) < 1e-9 and abs(c[1]) < 0.05
+            moving_now = abs(st.v) > 1e-3
+            goes = np.abs(cands[:, 0]) > 1e-9
+        if movers:
+            self._stalled, self._unstall_from = 0.0, None
+            return k
+        if self._unstall_from is not None:
+            if math.hypot(st.x - self._unstall_from[0], st.y - self._unstall_from[1]) >= 0.3:
+                self._unstall_from = None
+        elif standing and not moving_now:
+            self._stalled += obs.dt
+            if self._stalled >= self.params["stall_time"] - 1e-9:
+                self._unstall_from = (st.x, st.y)
+                self._stalled = 0.0
+                self.unstalls += 1
+                self.emit("stall", f"stood {self.params['stall_time']:g} s beside an "
+                          "obstacle with the way ahead free; taking the best curve that moves")
+        else:
+            self._stalled = 0.0
+        if self._unstall_from is None or not standing:
+            return k
+        ok = np.flatnonzero((sc[:, 0] > 0.5) & goes)
+        if not len(ok):
+            return k
+        return int(ok[np.argmax(sc[ok, 5])])
+
     def report(self) -> dict[str, Any]:
         """How often nothing was admissible (the robot braked), the moving obstacles, the NF.
 
@@ -381,6 +430,8 @@ class DWA(Controller):
                                "steps_with_moving": self.moving_steps,
                                "steps_yielding": self.yielded,
                                "steps_escaping": self.escaped}
+        if self.params["objective"] == "classic":
+            out["stalls_broken"] = self.unstalls
         if self._nf is not None:
             out["navigation_function_rebuilds"] = self._nf.rebuilds
         return out
