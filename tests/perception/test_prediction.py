@@ -191,33 +191,79 @@ def test_moving_at_and_empty():
     assert len(Moving.empty()) == 0 and m.to_list()[0]["id"] == 7
 
 
-def test_someone_walking_into_space_seen_free_counts_as_moving_before_min_travel():
-    """A person walking at the robot, first seen 3.5 m away. The robot's beams crossed
-    the space the person walks into: the track counts as moving as soon as its speed is
-    sure, before it has travelled ``min_travel`` (0.5 m, 1.25 s at 0.4 m/s), which is when
-    a predictor without the cue (an empty known map each scan) first reports it."""
+def test_someone_walking_at_the_robot_is_found_moving_by_the_space_they_walk_into():
+    """A person walking straight at the robot, first seen 3.5 m away, hides their own
+    birth place: only the cue (their returns land in cells the beams crossed since the
+    track was born) finds them moving, as soon as the speed is sure and before they
+    have travelled ``min_travel`` (0.5 m, 1.25 s at 0.4 m/s). Without it, not in the
+    whole walk."""
     known, add = _room(w=80)
     origin = (1.0, 2.0)
     v = (-0.4, 0.0)
     rng1, rng2 = np.random.default_rng(2), np.random.default_rng(2)
-    per = Perception(_km(known), noise_std=0.01, free_space_cue=True)
-    plain = Perception(_km(known), noise_std=0.01, free_space_cue=True)
+    cue = Perception(_km(known), noise_std=0.01)
+    plain = Perception(_km(known), noise_std=0.01, free_space_cue=False)
     discs = _disc((4.75, 2.0), v)
     first = {}
     first_seen = None
-    for k in range(40):
+    for k in range(60):
         t = 0.1 * k
         scan = _scan(known, add, origin, t, discs, 0.01, rng1)
-        if first_seen is None and (per.tracker.beam_track > 0).any():
+        if first_seen is None and (cue.tracker.beam_track > 0).any():
             first_seen = t
-        m, _ = per.update(scan, t)
-        plain.known.logodds[:] = 0.0          # never seen anything free: no cue
+        m, _ = cue.update(scan, t)
         mp, _ = plain.update(_scan(known, add, origin, t, discs, 0.01, rng2), t)
         if len(m) and "cue" not in first:
             first["cue"] = t
         if len(mp) and "plain" not in first:
             first["plain"] = t
-    assert first_seen is not None and {"cue", "plain"} <= set(first), first
-    # without the cue: not before it has travelled min_travel from where it was born
-    assert first["plain"] >= first_seen + 0.5 / 0.4 - 0.15, (first, first_seen)
-    assert first["cue"] <= first["plain"] - 0.5, first
+    assert first_seen is not None and "cue" in first and "plain" not in first, first
+    assert first["cue"] < first_seen + 0.5 / 0.4, (first, first_seen)
+
+
+def test_an_obstacle_put_down_where_the_robot_saw_free_space_is_not_a_mover():
+    """A box appears (drawn in the playground, dropped) in space the robot's beams had
+    crossed; as the robot drives past, its visible faces slide as a person's would, and
+    the place of the centre fitted to them was seen free, but before the box came:
+    no beam has crossed it since. It is never moving, and goes into the known map."""
+    for box, y0, seed in [((3.0, 1.9, 3.1, 3.2), 1.0, 0),      # a thin wall
+                          ((3.0, 2.0, 3.4, 3.4), 1.4, 1)]:     # a long box
+        known, add = _room(box=box)
+        per = Perception(_km(known), noise_std=0.01)
+        rng = np.random.default_rng(seed)
+        box_cells = World(known, add=add).true.occupancy & ~known.occupancy
+        for k in range(70):
+            x = 0.8 + 0.06 * k                      # driving past it at 0.6 m/s
+            scan = _scan(known, add if k >= 10 else [], (x, y0), 0.1 * k, noise=0.01,
+                         rng=rng)
+            moving, _ = per.update(scan, 0.1 * k)
+            assert len(moving) == 0, (box, k, moving.to_list())
+        # its cells had been seen free before it came; what the scans saw is in the map
+        assert per.known.seen_free_since(np.argwhere(box_cells)[:, ::-1], 0).sum() > 0
+        assert (per.known.observed & box_cells).sum() >= 8
+
+
+def test_a_person_who_stops_goes_into_the_map_and_moves_again_when_they_walk_on():
+    """Walking at 0.5 m/s across the robot's view, standing for 4 s, walking on: moving,
+    then (after ``stand_time``) an obstacle of the known map, then moving again with
+    the cells they stood on cleared."""
+    known, add = _room()
+    per = Perception(_km(known), noise_std=0.01, stand_time=2.0)
+    rng = np.random.default_rng(6)
+
+    def where(t):            # x along y = 2.8: walk 2 s, stand 4 s, walk on
+        return 1.0 + 0.5 * min(t, 2.0) + 0.5 * max(t - 6.0, 0.0)
+
+    state = []
+    for k in range(100):
+        t = 0.1 * k
+        discs = [MovingDisc(0.25, ((where(t), 2.8),), velocity=(0.0, 0.0))]
+        moving, _ = per.update(_scan(known, add, (3.0, 1.0), t, discs, 0.01, rng), t)
+        near = per.known.observed[:, :].sum()
+        state.append((t, len(moving), int(near)))
+    walking1 = [n for t, n, _ in state if 1.5 <= t < 2.0]
+    standing = [(n, c) for t, n, c in state if 5.0 <= t < 6.0]
+    walking2 = [(n, c) for t, n, c in state if 8.5 <= t < 10.0]
+    assert all(n == 1 for n in walking1), state
+    assert all(n == 0 and c >= 4 for n, c in standing), state      # in the map
+    assert all(n == 1 for n, _ in walking2) and walking2[-1][1] == 0, state

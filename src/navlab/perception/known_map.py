@@ -52,10 +52,10 @@ def _append(rows: Any, n: int, i: int, j: int) -> Any:  # pragma: no cover
 
 
 @njit(cache=True, nogil=True)
-def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: bool,
-            seg: Any, hit: Any, clear_to: Any, explain_from: Any, known: Any, cells: Any,
-            tin: Any, tout: Any, l_hit: float, l_miss: float, lo: float,
-            hi: float) -> None:  # pragma: no cover
+def _update(static: Any, observed: Any, logodds: Any, stamp: Any, missed_at: Any,
+            scan_no: int, clear_static: bool, seg: Any, hit: Any, clear_to: Any,
+            explain_from: Any, known: Any, cells: Any, tin: Any, tout: Any, l_hit: float,
+            l_miss: float, lo: float, hi: float) -> None:  # pragma: no cover
     """Lower the log-odds along each beam up to the fraction ``clear_to``, raise the hits'.
 
     A beam with a hit (``hit[k, 0] >= 0``) runs to ``2 depth`` beyond its return. Its
@@ -63,6 +63,7 @@ def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: 
     (``2 depth`` short of the return) is an obstacle of ``known`` (the given map's,
     before this scan) or lies off the map: then it marks nothing. Each cell is updated
     once: ``stamp`` (zeros on entry, left zero on exit) holds 1 for seen free, 2 for hit.
+    A cell seen free gets ``scan_no`` in ``missed_at``.
     """
     h, w = static.shape
     mark = np.zeros(seg.shape[0], dtype=np.bool_)
@@ -98,6 +99,7 @@ def _update(static: Any, observed: Any, logodds: Any, stamp: Any, clear_static: 
             logodds[j, i] = min(logodds[j, i] + l_hit, hi)
         else:
             logodds[j, i] = max(logodds[j, i] + l_miss, lo)
+            missed_at[j, i] = scan_no
         observed[j, i] = logodds[j, i] > 0.0
         stamp[j, i] = 0
 
@@ -164,6 +166,10 @@ class KnownMap:
         self.logodds = np.zeros(grid.shape, dtype=np.float64)
         self.hit, self.miss, self.clamp = float(hit), float(miss), (lo, hi)
         self._stamp = np.zeros(grid.shape, dtype=np.int8)
+        #: scans integrated so far; :attr:`missed_at` holds, per cell, the number of the
+        #: last scan (1, 2, ...) that saw it free (-1: none)
+        self.scans = 0
+        self.missed_at = np.full(grid.shape, -1, dtype=np.int32)
         self.clear_static = bool(clear_static)
         self.depth = float(depth)
         self.version = 0
@@ -192,6 +198,31 @@ class KnownMap:
         out = np.zeros(len(c), dtype=bool)
         lim = 2.0 * self.miss if below is None else float(below)
         out[ok] = self.logodds[c[ok, 1], c[ok, 0]] <= lim + 1e-9
+        return out
+
+    def seen_free_since(self, cells: Any, scan_no: Any) -> NDArray[np.bool_]:
+        """Whether each cell ``(x, y)`` was seen free by a scan numbered above ``scan_no``.
+
+        ``scan_no`` is one number or one per cell (a value of :attr:`scans`: the scans
+        integrated after it count). Cells off the map (or ``-1``) are not.
+
+        Examples
+        --------
+        >>> from navlab.robot.scan import Scan
+        >>> km = KnownMap(GridMap.from_occupancy(np.zeros((5, 10), bool), resolution=0.1))
+        >>> before = km.scans
+        >>> _ = km.integrate(Scan((0.05, 0.25), 0.0, np.array([0.0]), np.array([0.5]), 1.0))
+        >>> km.seen_free_since([(3, 2), (5, 2)], before).tolist()     # crossed; hit
+        [True, False]
+        >>> km.seen_free_since([(3, 2)], km.scans).tolist()           # not since the last
+        [False]
+        """
+        c = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+        since = np.broadcast_to(np.asarray(scan_no, dtype=np.int64), (len(c),))
+        h, w = self.missed_at.shape
+        ok = (c[:, 0] >= 0) & (c[:, 1] >= 0) & (c[:, 0] < w) & (c[:, 1] < h)
+        out = np.zeros(len(c), dtype=bool)
+        out[ok] = self.missed_at[c[ok, 1], c[ok, 0]] > since[ok]
         return out
 
     def hit_cells(self, scan: Scan) -> NDArray[np.int64]:
@@ -260,7 +291,9 @@ class KnownMap:
         tin = np.empty(self._buf.shape[0])
         tout = np.empty(self._buf.shape[0])
         before = self.static | self.observed
-        _update(self.static, self.observed, self.logodds, self._stamp, self.clear_static,
+        self.scans += 1
+        _update(self.static, self.observed, self.logodds, self._stamp, self.missed_at,
+                self.scans, self.clear_static,
                 np.ascontiguousarray(seg),
                 np.ascontiguousarray(cells_hit), np.ascontiguousarray(frac),
                 np.ascontiguousarray(explain),

@@ -4,8 +4,8 @@ r"""One scan in, the robot's picture of the world out: the known map and what mo
 
 1. the tracker (with ``prediction: tracked``) takes the scan
    (:meth:`~navlab.perception.tracking.Tracker.update`); the predictor is told which
-   tracks' birth places the map has since seen free (and, with ``free_space_cue``,
-   which stand where the log-odds map had seen free space);
+   tracks' birth places the map has seen free since their birth, and which stand where
+   it has seen free space since (:meth:`Perception._tell_predictor`);
 2. the predictor answers the moving obstacles now
    (:class:`~navlab.perception.prediction.Moving`);
 3. the scan is written into the known map, except the returns of the moving
@@ -52,13 +52,15 @@ class Perception:
         The tracked predictor's (:class:`~navlab.perception.prediction.TrackedPredictor`).
     noise_std : float
         The range noise, metres (the oracle's margin for a moving return).
-    free_space_cue : bool, default False
-        Let a track that stands where the log-odds map had seen free space count as
-        moving before it has travelled ``min_travel`` (a person walking at the robot is
-        found moving about a second sooner). Off by default: an obstacle put down in
-        free space while the robot drives (a wall drawn in the playground) came there
-        too, and its visible part, seeming to slide as the robot moves, was taken for a
-        mover.
+    free_space_cue : bool, default True
+        Let a track whose returns land where the known map has seen free space since
+        the track's birth count as moving before it has travelled ``min_travel``: a
+        person walking at the robot is found moving about a second sooner, and without
+        it (their own body hides their birth place) only as they come near.
+    stand_time : float, default 2.0
+        Seconds. A track found moving that then stands this long (its speed below
+        ``min_speed`` or not sure) is left to the known map again, and must show anew
+        that it moves (see :class:`~navlab.perception.prediction.TrackedPredictor`).
 
     Examples
     --------
@@ -77,7 +79,8 @@ class Perception:
     def __init__(self, known: KnownMap, *, prediction: str = "tracked", world: Any = None,
                  tracker: Mapping[str, Any] | None = None, min_speed: float = 0.1,
                  horizon: float = 3.0, max_growth: float = 0.3, min_travel: float = 0.5,
-                 noise_std: float = 0.0, free_space_cue: bool = False) -> None:
+                 noise_std: float = 0.0, free_space_cue: bool = True,
+                 stand_time: float = 2.0) -> None:
         if prediction not in PREDICTIONS:
             raise InvalidOption(f"prediction must be one of {', '.join(PREDICTIONS)}, "
                                 f"got {prediction!r}")
@@ -93,13 +96,16 @@ class Perception:
             self.tracker = Tracker(known.static, known.frame, **dict(tracker or {}))
             self.predictor = TrackedPredictor(self.tracker, horizon=horizon,
                                               min_speed=min_speed, max_growth=max_growth,
-                                              min_travel=min_travel)
+                                              min_travel=min_travel,
+                                              stand_time=stand_time)
         elif prediction == "oracle":
             if world is None or not hasattr(world, "moving_truth"):
                 raise InvalidOption("prediction 'oracle' needs a world with moving_truth(t)")
             self.predictor = OraclePredictor(world)
         self.moving = Moving.empty()
         self._cleared: set[int] = set()   # moving ids whose trail since birth was cleared
+        self._since: dict[int, int] = {}  # track id: the known map's scans at its birth
+        self._born_cells: dict[int, NDArray[np.int64]] = {}  # ... the cells it first marked
 
     def _moving_beams(self, scan: Scan, moving: Moving) -> NDArray[np.bool_] | None:
         """Which beams returned from a moving obstacle."""
@@ -116,33 +122,65 @@ class Perception:
         return hit & (d <= moving.radius[None, :] + tol).any(axis=1)
 
     def _tell_predictor(self, scan: Scan) -> None:
-        """Tell the predictor which tracks' birth places the map has seen free since.
+        """Tell the predictor what the map has seen free since each track was born.
 
-        Log-odds below 0 there: only those tracks may count as moving on the distance
-        they travelled. With ``free_space_cue``, also which tracks stand where the map
-        had seen free space: at least half of their returns (and two or more) land in
-        cells seen free before this scan (log-odds at most twice the miss's: seen free
-        in two scans more than hit); the predictor needs that in three scans. Nothing
-        is told when no return of this scan went to a track.
+        Evidence counts only from the scans after a track's birth (or after it was last
+        found standing, :meth:`TrackedPredictor.standing_again`): an obstacle put down
+        where the robot had seen free space (a wall drawn in the playground, a box
+        dropped) stands on cells seen free *before* it came, and its visible face slides
+        as the robot drives past, as a person would; but no beam crosses the cells
+        under it afterwards. A person is told apart in either of two ways:
+
+        * its birth place is seen free since: at least half of the cells its returns
+          marked in its first scan (it walked on, across the robot's way or away from
+          it). The cells, not the centre fitted to them: the centre of a thin wall's
+          visible face lies beside the wall, in space the robot sees free when it drives
+          round the wall's end;
+        * with ``free_space_cue``, its returns land in cells seen free since its birth,
+          at least half of them and two or more (in three scans: the predictor counts):
+          it walked into space the robot's beams crossed in front of it, which is how a
+          person walking straight at the robot, who hides their own birth place, is
+          found moving.
         """
+        known = self.known
+        now = known.scans                    # this scan is not integrated yet
+        tracks = self.tracker.tracks
+        since = self._since
+        alive = {tr.id for tr in tracks}
+        born = self._born_cells
+        for tr in tracks:
+            since.setdefault(tr.id, now)
+        for i in [i for i in since if i not in alive]:
+            del since[i]
+            born.pop(i, None)
+        for i in self.predictor.restarted():
+            since[i] = now
+            born.pop(i, None)
         owner = np.asarray(self.tracker.beam_track)
-        if not owner.any():
+        hit = known.hit_cells(scan)
+        for i in np.unique(owner[owner > 0]).tolist():
+            if i not in born:
+                born[i] = hit[owner == i]
+        confirmed = [tr for tr in tracks if tr.confirmed]
+        if not owner.any() or not confirmed:
             self.predictor.left_its_origin([])
             return
         if self.free_space_cue:
-            free = self.known.seen_free(self.known.hit_cells(scan))
-            uniq, total = np.unique(owner[owner > 0], return_counts=True)
+            lit = owner > 0
+            free = np.zeros(len(owner), dtype=bool)
+            free[lit] = known.seen_free_since(hit[lit], [since[int(o)] for o in owner[lit]])
+            uniq, total = np.unique(owner[lit], return_counts=True)
             in_free = np.array([int(np.count_nonzero(free[owner == u])) for u in uniq])
             entered = uniq[(in_free >= 2) & (2 * in_free >= total)]
             if len(entered):
                 self.predictor.entered_free_space(entered.tolist())
-        tracks = [tr for tr in self.tracker.tracks if tr.confirmed]
         vacated = []
-        if tracks:
-            f = self.known.frame
-            origins = np.array([f.cell_of(*tr.origin) for tr in tracks], dtype=np.int64)
-            seen = self.known.seen_free(origins, below=-1e-9)
-            vacated = [tr.id for tr, v in zip(tracks, seen, strict=True) if v]
+        for tr in confirmed:
+            cells = born.get(tr.id)
+            if cells is not None and len(cells):
+                freed = int(known.seen_free_since(cells, since[tr.id]).sum())
+                if 2 * freed >= len(cells):
+                    vacated.append(tr.id)
         self.predictor.left_its_origin(vacated)
 
     def update(self, scan: Scan, t: float) -> tuple[Moving, NDArray[np.int64]]:

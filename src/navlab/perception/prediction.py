@@ -129,8 +129,15 @@ class TrackedPredictor:
         at least one and a half of its radii) from where it was born: an
         unmapped box seen from a robot driving past seems to move as its visible
         faces change, by a fraction of its size; it must stay in the known map, as a
-        wall. Once moving, a track stays moving while it lives (a person who stops is
-        still a person).
+        wall.
+    stand_time : float, default 2.0
+        Seconds. A track found moving that then stands (its speed below ``min_speed``
+        or not sure) this long is left to the known map again: a person who stops is an
+        obstacle like any other, and what was taken for a mover (an obstacle put down in
+        free space, whose visible face slid as the robot drove past) goes into the map
+        as a wall. Its origin becomes where it stands (:meth:`restarted` tells the
+        perception pipeline, which counts its evidence anew from then), and it counts
+        as moving again on the same tests as a new track.
 
     Examples
     --------
@@ -156,9 +163,11 @@ class TrackedPredictor:
     """
 
     def __init__(self, tracker: Any, *, horizon: float = 3.0, min_speed: float = 0.1,
-                 max_growth: float = 0.3, min_travel: float = 0.5) -> None:
+                 max_growth: float = 0.3, min_travel: float = 0.5,
+                 stand_time: float = 2.0) -> None:
         for key, value in (("horizon", horizon), ("min_speed", min_speed),
-                           ("max_growth", max_growth), ("min_travel", min_travel)):
+                           ("max_growth", max_growth), ("min_travel", min_travel),
+                           ("stand_time", stand_time)):
             if not (isinstance(value, (int, float)) and math.isfinite(value) and value >= 0):
                 raise InvalidOption(f"prediction option {key!r} must be a number >= 0, "
                                     f"got {value!r}")
@@ -167,14 +176,17 @@ class TrackedPredictor:
         self.min_speed = float(min_speed)
         self.max_growth = float(max_growth)
         self.min_travel = float(min_travel)
+        self.stand_time = float(stand_time)
         self._moving: set[int] = set()                       # ids found moving
+        self._still: dict[int, float] = {}   # moving ids: since when they stand
+        self._restarted: list[int] = []      # ids left to the map again, not yet told
         self._entered: set[int] = set()      # ids seen where the map had seen free space
         self._entries: dict[int, int] = {}   # ... in how many scans
         self.entries_needed = 3
         self._vacated: set[int] | None = None  # ids whose birth place was seen free
 
     def left_its_origin(self, ids: Any) -> None:
-        """Tracks whose birth place the known map has since seen free, this scan.
+        """Tracks whose birth place the known map has seen free since their birth, this scan.
 
         Without a map (``None`` ever given) every track may count as moving on
         ``min_travel`` alone; with one, only these may: the centre fitted to an unmapped
@@ -185,14 +197,15 @@ class TrackedPredictor:
         self._vacated = {int(i) for i in ids}
 
     def entered_free_space(self, ids: Any) -> None:
-        """Tracks whose returns lie where the known map had seen free space, this scan.
+        """Tracks whose returns lie where the known map has seen free space since their birth.
 
-        Something standing where the robot saw nothing before has come there: a track
-        told so in three scans needs no ``min_travel`` to count as moving (its speed must
-        still pass the tests). A person walking toward the robot is in space its beams
-        crossed a moment ago; an unmapped box's faces are in cells no beam ever crossed.
-        (The perception pipeline tells this from the log-odds map before the scan is
-        written into it.)
+        Something standing where the robot's beams passed after it was first seen has
+        come there: a track told so in three scans needs no ``min_travel`` to count as
+        moving (its speed must still pass the tests). A person walking toward the robot
+        is in space its beams crossed a moment ago; an unmapped box's faces, or a wall
+        put down where the robot had seen free space, are in cells no beam crossed since
+        (the perception pipeline tells this from the scan that last saw each cell free,
+        :meth:`~navlab.perception.known_map.KnownMap.seen_free_since`).
         """
         for i in ids:
             n = self._entries.get(int(i), 0) + 1
@@ -200,35 +213,62 @@ class TrackedPredictor:
             if n >= self.entries_needed:
                 self._entered.add(int(i))
 
+    def restarted(self) -> list[int]:
+        """Ids left to the known map again (they stood ``stand_time``) since last asked."""
+        out, self._restarted = self._restarted, []
+        return out
+
+    def _speed_sure(self, tr: Any) -> bool:
+        """Speed at least ``min_speed`` and twice its standard deviation along the velocity."""
+        s = tr.speed
+        if s < self.min_speed:
+            return False
+        ux, uy = tr.vx / s, tr.vy / s
+        c = tr.cov
+        var = ux * ux * c[2, 2] + 2.0 * ux * uy * c[2, 3] + uy * uy * c[3, 3]
+        return bool(s >= 2.0 * math.sqrt(max(var, 0.0)))
+
+    def _forget(self, ids: Any) -> None:
+        for i in ids:
+            self._moving.discard(i)
+            self._still.pop(i, None)
+            self._entered.discard(i)
+            self._entries.pop(i, None)
+
     def moving_tracks(self) -> list[Any]:
         """The tracker's confirmed tracks that count as moving (see the parameters)."""
         out = []
         live = set()
         alive = set()                            # tentative ones too
+        standing = []
         for tr in self.tracker.tracks:
             alive.add(tr.id)
             if not tr.confirmed:
                 continue
             live.add(tr.id)
-            x0, y0 = tr.origin
+            sure = self._speed_sure(tr)
             if tr.id in self._moving:
+                if sure:
+                    self._still.pop(tr.id, None)
+                elif tr.t - self._still.setdefault(tr.id, tr.t) >= self.stand_time:
+                    standing.append(tr.id)
+                    continue
                 out.append(tr)
                 continue
-            s = tr.speed
-            if s < self.min_speed:
+            if not sure:
                 continue
+            x0, y0 = tr.origin
             if tr.id not in self._entered and (
                     math.hypot(tr.x - x0, tr.y - y0) < max(self.min_travel, 1.5 * tr.radius)
                     or (self._vacated is not None and tr.id not in self._vacated)):
                 continue
-            # the variance of the speed along the velocity
-            ux, uy = tr.vx / s, tr.vy / s
-            c = tr.cov
-            var = ux * ux * c[2, 2] + 2.0 * ux * uy * c[2, 3] + uy * uy * c[3, 3]
-            if s >= 2.0 * math.sqrt(max(var, 0.0)):
-                self._moving.add(tr.id)
-                out.append(tr)
-        self._moving &= live                     # tracks deleted since are forgotten
+            self._moving.add(tr.id)
+            out.append(tr)
+        if standing:
+            self._forget(standing)
+            self.tracker.restart_origin(standing)
+            self._restarted.extend(standing)
+        self._forget([i for i in self._moving | set(self._still) if i not in live])
         self._entered &= live
         self._entries = {i: n for i, n in self._entries.items() if i in alive}
         return out

@@ -807,6 +807,11 @@ class Tracker:
                       (float(self._origin[k, 0]), float(self._origin[k, 1])))
                 for k in ks]
 
+    def restart_origin(self, ids: Any) -> None:
+        """Make the present centre of each track in ``ids`` its :attr:`Track.origin`."""
+        want = np.isin(self._id, np.asarray(list(ids), dtype=np.int64))
+        self._origin[want] = self._x[want, :2]
+
     @property
     def tracks(self) -> list[Track]:
         """Every live track, tentative ones too, in the order of birth."""

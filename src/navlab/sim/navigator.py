@@ -496,6 +496,7 @@ class Navigation:
         self.perception = Perception(self.known, prediction=pe.prediction, world=world,
                                      tracker=pe.tracker, min_speed=pe.min_speed,
                                      horizon=pe.horizon, max_growth=pe.max_growth,
+                                     stand_time=pe.stand_time,
                                      noise_std=scen.sensor.noise_std)
         self.moving = Moving.empty()
         self.track_score = _TrackScore(world)

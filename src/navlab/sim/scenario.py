@@ -58,6 +58,7 @@ robot.max_speed must be a number > 0, got -1``) and the command exits 2.
       min_speed: 0.1          # m/s: slower tracks are left to the known map
       horizon: 3.0            # seconds over which the predicted radius grows ...
       max_growth: 0.3         # ... by at most this many m/s
+      stand_time: 2.0         # seconds a moving track may stand before the map takes it
     planner:
       name: astar             # any registered planner, sipp (in time, among world.moving), or none
       options: {}             # its options (heuristic, weight, connectivity, ...)
@@ -149,7 +150,8 @@ class PerceptionConfig:
     point of the known map, as before tracking). With a prediction, the returns of a
     moving obstacle are not written into the known map and the cells its disc covers
     are cleared there (no trails). ``tracker``: the tracker's options; ``min_speed``,
-    ``horizon``, ``max_growth``: the tracked predictor's.
+    ``horizon``, ``max_growth``, ``stand_time`` (seconds a moving track may stand before
+    it is left to the known map again): the tracked predictor's.
     """
 
     prediction: str = "tracked"
@@ -157,6 +159,7 @@ class PerceptionConfig:
     min_speed: float = 0.1
     horizon: float = 3.0
     max_growth: float = 0.3
+    stand_time: float = 2.0
 
 
 @dataclass(frozen=True)
@@ -652,7 +655,7 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
 
 def _perception(doc: _Doc, value: Any) -> PerceptionConfig:
     pe = _field(doc, "perception", _mapping, value,
-                ("prediction", "tracker", "min_speed", "horizon", "max_growth"))
+                ("prediction", "tracker", "min_speed", "horizon", "max_growth", "stand_time"))
     pred = pe.get("prediction", "tracked")
     if pred not in PREDICTIONS:
         raise doc.error("perception.prediction", with_suggestion(
@@ -668,7 +671,8 @@ def _perception(doc: _Doc, value: Any) -> PerceptionConfig:
     except InvalidOption as e:
         raise doc.error("perception.tracker", str(e)) from None
     nums = {k: _field(doc, f"perception.{k}", _num, pe.get(k, d), "", lo=0)
-            for k, d in (("min_speed", 0.1), ("horizon", 3.0), ("max_growth", 0.3))}
+            for k, d in (("min_speed", 0.1), ("horizon", 3.0), ("max_growth", 0.3),
+                         ("stand_time", 2.0))}
     return PerceptionConfig(prediction=pred, tracker=dict(topts), **nums)
 
 
