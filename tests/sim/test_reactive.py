@@ -43,7 +43,9 @@ def test_the_new_scenarios_are_built_in():
 #: The built-in scenarios with people (issue 26): what they promise (give way, pass,
 #: wait at the door) is for the controllers that predict moving obstacles, and is
 #: tested with them; tests/sim/test_moving_scenarios.py checks that they are fair.
-WITH_PEOPLE = {"crossing-timed", "head-on", "overtake", "doorway", "crowd", "small-robot"}
+WITH_PEOPLE = {"crossing-timed", "head-on", "overtake", "doorway", "crowd", "small-robot",
+               # several robots: their promises are tested in tests/sim/test_fleet.py
+               "swap", "four-robots"}
 
 
 @pytest.mark.parametrize("scenario", [s for s in builtin_names() if s not in WITH_PEOPLE])

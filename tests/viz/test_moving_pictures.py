@@ -127,3 +127,36 @@ def test_a_comparison_draws_the_movers_at_each_collision_and_distinct_dashes():
     for r, ev in hits:
         q = r.world.moving[0].position(float(ev["t"]))
         assert any(np.allclose(c.center, q) for c in at_hit)
+
+
+def test_a_fleet_plot_and_frame_draw_every_robot_where_its_run_puts_it():
+    """A fleet (``robots:``): the plot draws each other robot's trajectory, goal and legend
+    line, and counts only the people as moving obstacles; a GIF frame draws each other
+    robot at its own trajectory's position at that time."""
+    from navlab.viz.sim import OTHER_ROBOT_COLORS
+
+    run = simulate(load_scenario("swap"), seed=0, record=True, scan_every=0.1)
+    fig = plot_run(run)
+    FigureCanvasAgg(fig)
+    ax = fig.axes[0]
+    other = run.fleet_runs[1].trajectory
+    col = OTHER_ROBOT_COLORS[0]
+    from matplotlib.colors import to_rgba
+
+    lines = [ln for ln in ax.lines if _is(col, to_rgba(ln.get_color()))
+             and len(ln.get_xdata()) > 2]
+    assert len(lines) == 1
+    np.testing.assert_allclose(lines[0].get_xdata(), other[:, 1])
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert any(lb.startswith("robot-2: goal reached") for lb in labels), labels
+    assert not any(lb.startswith("moving obstacles") for lb in labels), labels  # no people
+    assert "2 robots" in ax.get_title() and "2 of 2 reached" in ax.get_title()
+    anim = _Animation(run, max_frames=400, width=6.4, dpi=100, view="known")
+    k = len(run.trajectory) // 2
+    anim.draw(k)
+    t = run.trajectory[k, 0]
+    j = int(np.searchsorted(other[:, 0], t, side="right")) - 1
+    discs = [c for c in anim.ax.patches if isinstance(c, Circle) and c.get_fill()
+             and _is(col, c.get_facecolor())]
+    assert len(discs) == 1
+    np.testing.assert_allclose(discs[0].center, other[j, 1:3])

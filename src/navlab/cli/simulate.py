@@ -37,6 +37,10 @@ def _echo(text: str = "") -> None:
     click.echo(text)
 
 
+def _gap(v: float | None) -> str:
+    return "-" if v is None else f"{v:.2f} m"
+
+
 def _parse_params(items: tuple[str, ...]) -> dict[str, Any]:
     import yaml
 
@@ -239,9 +243,16 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
     else:
         head = (f"{scen.name}: {scen.controller} + {scen.planner.name}" if scen.planner.name
                 else f"{scen.name}: {scen.controller} alone")
-        _echo(head + f" ({len(scen.moving)} moving obstacles, dt {scen.sim.dt:g} s)")
+        robots = f", {len(scen.fleet)} robots" if scen.others else ""
+        _echo(head + f" ({len(scen.moving)} moving obstacles{robots}, dt {scen.sim.dt:g} s)")
         for r in runs:
-            _echo("  " + _line(r))
+            if r.robots:
+                for rb in r.robots:
+                    _echo(f"  {rb['name']}: {rb['reason']} after {rb['time_s']:.1f} s, "
+                          f"{rb['path_length_m']:.2f} m, {rb['collisions']} collisions, "
+                          f"gap to what moves {_gap(rb['min_gap_moving_m'])}")
+            else:
+                _echo("  " + _line(r))
         if trials > 1:
             sm = summarize(runs)
             _echo(f"  success {sm['successes']}/{sm['trials']}, time {sm['time_s_mean']} s "

@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 
 from navlab.core.errors import InvalidOption
 
-__all__ = ["BEHAVIOURS", "DEFAULTS", "MODES", "ReactiveDisc"]
+__all__ = ["BEHAVIOURS", "DEFAULTS", "MODES", "ReactiveDisc", "RobotDisc", "TracedDisc"]
 
 #: what a moving disc does at its last waypoint: round again, back, or stay
 MODES = ("loop", "bounce", "stop")
@@ -61,7 +61,104 @@ ARRIVE = 0.25
 Agent = tuple[float, float, float, float, float, bool]
 
 
-class ReactiveDisc:
+class TracedDisc:
+    """A disc whose motion is decided period by period and kept: pieces of constant velocity.
+
+    :meth:`position` answers any time of the run so far (beyond the last piece it
+    extrapolates the velocity); :meth:`pieces` gives the motion over an interval, as
+    the simulator's contact test expects.
+    """
+
+    radius: float
+
+    def _start(self, x: float, y: float) -> None:
+        self._t = [0.0]                       # piece k holds from _t[k]
+        self._xv = [(float(x), float(y), 0.0, 0.0)]   # its start and velocity
+
+    def _piece(self, t: float) -> int:
+        k = int(np.searchsorted(self._t, t, side="right")) - 1
+        return min(max(k, 0), len(self._t) - 1)
+
+    def position(self, t: float) -> NDArray[np.float64]:
+        """Centre at ``t`` (s), metres: its history, extrapolated past the last period."""
+        k = self._piece(t)
+        x, y, vx, vy = self._xv[k]
+        dt = t - self._t[k]
+        return np.array([x + vx * dt, y + vy * dt])
+
+    def velocity_at(self, t: float) -> tuple[float, float]:
+        """Velocity just after ``t``, m/s."""
+        return self._xv[self._piece(t)][2], self._xv[self._piece(t)][3]
+
+    def pieces(self, t0: float, t1: float) -> list[tuple[float, float, float, float, float,
+                                                          float]]:
+        """The motion over ``[t0, t1]`` as linear pieces ``(ta, tb, qx, qy, ux, uy)``."""
+        out = []
+        k = self._piece(t0)
+        t = t0
+        while t < t1 - 1e-12:
+            tb = self._t[k + 1] if k + 1 < len(self._t) else t1
+            tb = min(max(tb, t), t1)
+            q = self.position(t)
+            _, _, vx, vy = self._xv[k]
+            if tb > t:
+                out.append((t, tb, float(q[0]), float(q[1]), vx, vy))
+            t = tb
+            k += 1
+            if k >= len(self._t):
+                if t < t1 - 1e-12:
+                    q = self.position(t)
+                    out.append((t, t1, float(q[0]), float(q[1]), vx, vy))
+                break
+        return out
+
+    def _hold(self, t: float, p: Any, v: Any) -> None:
+        """From ``t`` on: at ``p`` with velocity ``v`` (at ``t`` again: replaces the last)."""
+        if t > self._t[-1] + 1e-12:
+            self._t.append(float(t))
+            self._xv.append((float(p[0]), float(p[1]), float(v[0]), float(v[1])))
+        else:
+            self._xv[-1] = (float(p[0]), float(p[1]), float(v[0]), float(v[1]))
+            self._t[-1] = float(t)
+
+
+class RobotDisc(TracedDisc):
+    """Another robot, as a robot's world holds it: a disc that moves as that robot drives.
+
+    Its own navigator decides each period; the fleet (:mod:`navlab.sim.fleet`) tells
+    the disc the period's motion (the chord of the arc driven, at most a few
+    centimetres off it), so that the other robots' scans and contact tests see it.
+
+    Examples
+    --------
+    >>> d = RobotDisc(0.2, (1.0, 1.0), name="robot-2")
+    >>> d.drive(0.0, 0.1, (1.0, 1.0), (1.05, 1.0))
+    >>> d.position(0.1).round(3).tolist(), [round(v, 3) for v in d.velocity_at(0.05)]
+    ([1.05, 1.0], [0.5, 0.0])
+    """
+
+    velocity = None       # no constant velocity (as a waypoint disc)
+    speed = 0.0
+
+    def __init__(self, radius: float, start: Sequence[float], *, name: str = "robot") -> None:
+        self.radius = float(radius)
+        self.name = name
+        self._start(start[0], start[1])
+
+    @property
+    def max_speed(self) -> float:
+        """The fastest it has gone so far, m/s."""
+        return max(math.hypot(vx, vy) for _x, _y, vx, vy in self._xv)
+
+    def drive(self, t: float, dt: float, p0: Sequence[float], p1: Sequence[float]) -> None:
+        """Over ``[t, t + dt]`` it goes from ``p0`` to ``p1`` (metres) at constant velocity."""
+        self._hold(t, p0, ((p1[0] - p0[0]) / dt, (p1[1] - p0[1]) / dt))
+
+    def __repr__(self) -> str:
+        return f"RobotDisc({self.name!r}, {self.radius} m)"
+
+
+class ReactiveDisc(TracedDisc):
     """A person who walks waypoints and reacts to the robot (see the module notes).
 
     Parameters
@@ -124,8 +221,7 @@ class ReactiveDisc:
     def reset(self) -> None:
         """Back at the first waypoint at t = 0, standing, its history forgotten."""
         x, y = self.waypoints[0]
-        self._t = [0.0]                       # piece k holds from _t[k]
-        self._xv = [(x, y, 0.0, 0.0)]         # its start and velocity
+        self._start(x, y)
         self._target = 1
         self._step = 1                        # +1 forward, -1 back (bounce)
         self._done = False
@@ -141,43 +237,6 @@ class ReactiveDisc:
     def max_speed(self) -> float:
         """The fastest it goes, m/s (the social force's cap is 1.3 times the preferred)."""
         return self.speed * (1.3 if self.behaviour == "social-force" else 1.0)
-
-    def _piece(self, t: float) -> int:
-        k = int(np.searchsorted(self._t, t, side="right")) - 1
-        return min(max(k, 0), len(self._t) - 1)
-
-    def position(self, t: float) -> NDArray[np.float64]:
-        """Centre at ``t`` (s), metres: its history, extrapolated past the last period."""
-        k = self._piece(t)
-        x, y, vx, vy = self._xv[k]
-        dt = t - self._t[k]
-        return np.array([x + vx * dt, y + vy * dt])
-
-    def velocity_at(self, t: float) -> tuple[float, float]:
-        """Velocity just after ``t``, m/s."""
-        return self._xv[self._piece(t)][2], self._xv[self._piece(t)][3]
-
-    def pieces(self, t0: float, t1: float) -> list[tuple[float, float, float, float, float,
-                                                          float]]:
-        """The motion over ``[t0, t1]`` as linear pieces ``(ta, tb, qx, qy, ux, uy)``."""
-        out = []
-        k = self._piece(t0)
-        t = t0
-        while t < t1 - 1e-12:
-            tb = self._t[k + 1] if k + 1 < len(self._t) else t1
-            tb = min(max(tb, t), t1)
-            q = self.position(t)
-            _, _, vx, vy = self._xv[k]
-            if tb > t:
-                out.append((t, tb, float(q[0]), float(q[1]), vx, vy))
-            t = tb
-            k += 1
-            if k >= len(self._t):
-                if t < t1 - 1e-12:
-                    q = self.position(t)
-                    out.append((t, t1, float(q[0]), float(q[1]), vx, vy))
-                break
-        return out
 
     # ------------------------------------------------------------------ decide
     def _goal(self, p: NDArray[np.float64]) -> NDArray[np.float64] | None:
@@ -233,13 +292,7 @@ class ReactiveDisc:
             toward = -float(new @ n)
             if toward > 0 and dw - toward * dt < self.radius:
                 new = new + n * (toward - max(dw - self.radius, 0.0) / dt)
-        # the period's piece: from where it is at t
-        if t > self._t[-1] + 1e-12:
-            self._t.append(float(t))
-            self._xv.append((float(p[0]), float(p[1]), float(new[0]), float(new[1])))
-        else:                     # at the same instant again: replace the last decision
-            self._xv[-1] = (float(p[0]), float(p[1]), float(new[0]), float(new[1]))
-            self._t[-1] = float(t)
+        self._hold(t, p, new)           # the period's piece: from where it is at t
 
     def _social_force(self, p: NDArray[np.float64], v: NDArray[np.float64],
                       pref: NDArray[np.float64], agents: Sequence[Agent],

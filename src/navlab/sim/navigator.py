@@ -28,6 +28,9 @@ between; without a planner, a controller that judges its own progress, as the Bu
 do when they go round an obstacle away from the goal, is stuck only when it stops
 moving) or when the controller says the goal cannot be reached
 (``goal unreachable``).
+
+A scenario with ``robots:`` runs them all in one world, each with a stack of its own,
+in lockstep (:class:`Fleet`).
 """
 
 from __future__ import annotations
@@ -36,7 +39,7 @@ import contextlib
 import math
 import statistics
 from collections.abc import Callable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from typing import Any
 
 import numpy as np
@@ -50,11 +53,12 @@ from navlab.perception.prediction import Moving
 from navlab.planners.timing import Stopwatch, one_time
 from navlab.robot.model import Command, State, apply_limits, integrate, motion
 from navlab.robot.scan import Scan
+from navlab.sim.agents import RobotDisc
 from navlab.sim.scenario import REPLANNERS, Scenario
 from navlab.sim.world import World
 
-__all__ = ["REASONS", "REPLANNERS", "GlobalPlanner", "Navigation", "PlanRecord", "SimRun",
-           "simulate"]
+__all__ = ["REASONS", "REPLANNERS", "Fleet", "GlobalPlanner", "Navigation", "PlanRecord",
+           "SimRun", "robot_summary", "simulate"]
 
 #: Why a run stopped.
 REASONS = ("goal reached", "collision", "time limit", "no path", "stuck", "goal unreachable")
@@ -307,6 +311,9 @@ class SimRun:
     compiled: bool = False
     min_gap_moving_m: float = math.inf
     tracks: dict[str, Any] = field(default_factory=dict)
+    #: a fleet's (``robots:``): every robot's summary (:func:`robot_summary`), and runs
+    robots: list[dict[str, Any]] = field(default_factory=list)
+    fleet_runs: list[SimRun] = field(default_factory=list)
     #: with ``record``: each period's scan and predicted moving obstacles ``(t, ...)``
     frame_scans: list[tuple[float, Scan]] = field(default_factory=list)
     predicted: list[tuple[float, Moving]] = field(default_factory=list)
@@ -366,6 +373,7 @@ class SimRun:
             "events": self.events,
             "controller_report": self.controller_report,
             "tracks": self.tracks,
+            **({"robots": self.robots} if self.robots else {}),
         }
 
     def trajectory_csv(self) -> str:
@@ -479,9 +487,13 @@ class Navigation:
 
     def __init__(self, scen: Scenario, *, seed: int = 0, record: bool = False,
                  scan_every: float = 2.0,
-                 progress: Callable[[float, float], None] | None = None) -> None:
+                 progress: Callable[[float, float], None] | None = None,
+                 world: World | None = None) -> None:
         if isinstance(seed, bool) or not isinstance(seed, (int, np.integer)):
             raise InvalidOption(f"seed must be an integer, got {seed!r}")
+        if scen.others and world is None:
+            raise InvalidOption(f"scenario {scen.name!r} has {len(scen.fleet)} robots: run it "
+                                "with simulate() or Fleet, which give each its world")
         watch = Stopwatch()
         self.scen = scen
         self.seed = int(seed)
@@ -489,7 +501,11 @@ class Navigation:
         self.scan_every = scan_every
         self.progress = progress
         self.rng = np.random.default_rng(int(seed))
-        self.world = world = scen.world()
+        # a fleet (navlab.sim.fleet) gives each robot its view of one shared world, and
+        # steps the people who react once for all the robots
+        self.world = world = scen.world() if world is None else world
+        self.steps_people = True
+        self._motion: tuple[Any, ...] | None = None
         self.known = KnownMap(scen.known, clear_static=scen.clear_static,
                               depth=3.0 * scen.sensor.noise_std + 1e-6)
         pe = scen.perception
@@ -604,18 +620,56 @@ class Navigation:
     # ------------------------------------------------------------------ one period
     def step(self) -> bool:
         """Advance one control period (sense, plan, control, move); ``True`` once done."""
+        if not self.decide():
+            self.move()
+        return self.done
+
+    def decide(self) -> bool:
+        """The period's first half: sense, plan and control; ``True`` once done.
+
+        The command is held for :meth:`move`. A fleet calls this for every robot, then
+        :meth:`motion_now`, steps the people, then :meth:`move`.
+        """
+        return self._run(self._decide)
+
+    def move(self) -> bool:
+        """The period's second half: the robot moves on its command; ``True`` once done.
+
+        The people who react decide their period first, from where everyone is now
+        (unless a fleet steps them, once for all its robots).
+        """
+        if self._motion is None or self.done:
+            return self.done
+        if self.steps_people:
+            self.world.step_reactive(*self.motion_now())
+        return self._run(self._move)
+
+    def motion_now(self) -> tuple[float, float, list[tuple[float, float, float, float, float]]]:
+        """``(t, dt, [(x, y, vx, vy, radius)])``: the robot as it moves this period."""
+        t, dt, state, _applied, heading, speed, _turn = self._require_motion()
+        r = self.scen.robot.radius
+        return t, dt, [(state.x, state.y, speed * math.cos(heading), speed * math.sin(heading),
+                        r)]
+
+    def _require_motion(self) -> tuple[Any, ...]:
+        if self._motion is None:
+            raise RuntimeError("decide() first")
+        return self._motion
+
+    def _run(self, part: Callable[[], str | None]) -> bool:
         if not self.done:
             watch = Stopwatch()  # per step: a caller may step the run from any thread
             try:
-                reason = self._period()
+                reason = part()
             finally:
                 self.setup_ms += watch.kernel_ms()
                 self.compiled = self.compiled or watch.compiled()
             if reason is not None:
                 self.reason, self.done = reason, True
+                self._motion = None
         return self.done
 
-    def _period(self) -> str | None:
+    def _decide(self) -> str | None:
         scen, world, known, ctrl, gp = self.scen, self.world, self.known, self.ctrl, self.gp
         robot, goal, dt = scen.robot, self.goal, scen.sim.dt
         self._sample()
@@ -727,12 +781,16 @@ class Navigation:
             if cmd.flag == "stuck":
                 self._log("stuck", cmd.note)
                 return "stuck"
-        # ---- move
         applied = apply_limits(robot, state, cmd, dt)
         heading, speed, turn = motion(robot, state, applied)
-        # people who react decide their next period from where everyone is now
-        world.step_reactive(t, dt, [(state.x, state.y, speed * math.cos(heading),
-                                     speed * math.sin(heading), robot.radius)])
+        self._motion = (t, dt, state, applied, heading, speed, turn)
+        return None
+
+    def _move(self) -> str | None:
+        scen, world, gp, robot = self.scen, self.world, self.gp, self.scen.robot
+        t, dt, state, applied, heading, speed, turn = self._require_motion()
+        self._motion = None
+        # ---- move (the people who react have decided their period from where all are)
         hit_at = world.first_contact(state.x, state.y, heading, speed, turn, dt, robot.radius, t)
         if hit_at is not None:
             if not self.in_contact:
@@ -845,6 +903,141 @@ class Navigation:
                                            self.perception.tracker))
 
 
+class Fleet:
+    """The robots of one scenario (``robots:``), each with a navigation stack of its own.
+
+    Each runs its own :class:`Navigation`: its own scan, known map, tracker, global
+    planner and controller. It sees the other robots only as its scan does, as moving
+    discs (:class:`~navlab.sim.agents.RobotDisc`), never what they plan; the people who
+    react (:mod:`navlab.sim.agents`) see every robot. Each period, in lockstep:
+
+    1. every robot still driving senses, plans and chooses its command at ``t``, from
+       the world as it is at ``t`` (:meth:`Navigation.decide`): no robot sees another's
+       decision of this period;
+    2. each robot's disc is given the period's motion (the chord of the arc it will
+       drive; a robot that has stopped stands);
+    3. the people who react decide their period, from where everyone is at ``t``;
+    4. every robot moves, its contact test against the walls, the people and the other
+       robots' discs over the whole period (two robots that meet both count the
+       contact).
+
+    A robot that has stopped (at its goal, after a collision, stuck) stays where it is,
+    an obstacle for the others. Robot ``k`` (from 0) draws its range noise from
+    ``numpy.random.default_rng([seed, k])`` (the first robot from ``default_rng(seed)``,
+    as when alone): a run is a pure function of its scenario and seed.
+
+    Parameters
+    ----------
+    scen : Scenario
+        With ``others`` (``robots:`` in the file); one robot alone runs as with
+        :class:`Navigation`.
+    seed, record, scan_every
+        As for :func:`simulate` (every robot's).
+    progress : callable, optional
+        ``progress(t, time_limit)`` after every period.
+
+    Examples
+    --------
+    >>> from navlab.sim.scenario import load_scenario
+    >>> run = Fleet(load_scenario("swap"), seed=0).run()
+    >>> [(r["name"], r["reason"], r["collisions"]) for r in run.robots]
+    [('robot-1', 'goal reached', 0), ('robot-2', 'goal reached', 0)]
+    """
+
+    def __init__(self, scen: Scenario, *, seed: int = 0, record: bool = False,
+                 scan_every: float = 2.0,
+                 progress: Callable[[float, float], None] | None = None) -> None:
+        self.scen = scen
+        self.scenarios = scen.fleet
+        # one set of people for every robot's world (they react to all of them)
+        self.people_world = scen.world()
+        people = self.people_world.moving
+        self.discs = [RobotDisc(s.robot.radius, s.start, name=s.robot_name)
+                      for s in self.scenarios]
+        self.navs: list[Navigation] = []
+        for k, s in enumerate(self.scenarios):
+            w = World(s.known, add=s.add, remove=s.remove)
+            w.moving = people + tuple(d for j, d in enumerate(self.discs) if j != k)
+            nav = Navigation(s, seed=seed, record=record, scan_every=scan_every, world=w)
+            if k:
+                nav.rng = np.random.default_rng([int(seed), k])
+            nav.steps_people = False
+            self.navs.append(nav)
+        self.progress = progress
+        self.t = 0.0
+
+    @property
+    def done(self) -> bool:
+        """Whether every robot has stopped."""
+        return all(n.done for n in self.navs)
+
+    def step(self) -> bool:
+        """One period for every robot still driving; ``True`` once all have stopped."""
+        live = [n for n in self.navs if not n.done]
+        if not live:
+            return True
+        for n in live:
+            n.decide()
+        moving = [n for n in live if n._motion is not None]
+        if not moving:
+            return self.done
+        t, dt = moving[0]._motion[0], moving[0]._motion[1]   # type: ignore[index]
+        robots = []
+        for n, disc in zip(self.navs, self.discs, strict=True):
+            r = n.scen.robot.radius
+            if n._motion is not None:
+                _t, _dt, state, applied, _h, _s, _w = n._motion
+                end = integrate(n.scen.robot, state, applied, dt)
+                disc.drive(t, dt, (state.x, state.y), (end.x, end.y))
+                robots.append((state.x, state.y, (end.x - state.x) / dt,
+                               (end.y - state.y) / dt, r))
+            else:
+                st = n.state
+                disc.drive(t, dt, (st.x, st.y), (st.x, st.y))
+                robots.append((st.x, st.y, 0.0, 0.0, r))
+        self.people_world.step_reactive(t, dt, robots)
+        for n in moving:
+            n.move()
+        self.t = round(t + dt, 9)
+        if self.progress is not None:
+            self.progress(self.t, self.scen.sim.time_limit)
+        return self.done
+
+    def run(self) -> SimRun:
+        """Step until every robot has stopped; the first robot's run, with ``robots``."""
+        while not self.step():
+            pass
+        return self.result()
+
+    def result(self) -> SimRun:
+        """The first robot's :class:`SimRun`, with every robot's summary in ``robots``.
+
+        Its ``success`` is true only when every robot reached its goal.
+        """
+        runs = [n.result() for n in self.navs]
+        first = runs[0]
+        return replace(first, robots=[robot_summary(s, r) for s, r in
+                                      zip(self.scenarios, runs, strict=True)],
+                       fleet_runs=runs, success=all(r.success for r in runs))
+
+
+def robot_summary(scen: Scenario, run: SimRun) -> dict[str, Any]:
+    """One robot's line of a fleet's report (the JSON's ``robots`` entries)."""
+
+    def num(v: float) -> float | None:
+        return round(float(v), 6) if math.isfinite(v) else None
+
+    final = run.trajectory[-1]
+    return {"name": scen.robot_name, "controller": run.controller,
+            "start": [num(scen.start[0]), num(scen.start[1])],
+            "goal": [num(scen.goal[0]), num(scen.goal[1])],
+            "success": run.success, "reason": run.reason, "collisions": run.collisions,
+            "time_s": num(run.time_s), "path_length_m": num(run.path_length_m),
+            "min_gap_m": num(run.min_clearance_m - run.radius),
+            "min_gap_moving_m": num(run.min_gap_moving_m),
+            "final_pose": [num(final[1]), num(final[2]), num(final[3])]}
+
+
 def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every: float = 2.0,
              progress: Callable[[float, float], None] | None = None) -> SimRun:
     """Run one scenario (see the module notes).
@@ -867,6 +1060,9 @@ def simulate(scen: Scenario, *, seed: int = 0, record: bool = False, scan_every:
     -------
     SimRun
     """
+    if scen.others:
+        return Fleet(scen, seed=seed, record=record, scan_every=scan_every,
+                     progress=progress).run()
     nav = Navigation(scen, seed=seed, record=record, scan_every=scan_every, progress=progress)
     while not nav.step():
         pass

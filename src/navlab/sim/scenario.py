@@ -75,6 +75,16 @@ robot.max_speed must be a number > 0, got -1``) and the command exits 2.
       on_collision: stop      # stop | continue (the robot halts at the contact)
       stuck_time: 8.0         # seconds without progress ...
       stuck_distance: 0.2     # ... of this many metres counts as stuck
+    robots: []                # more robots, each with a navigation stack of its own
+      # - name: robot-2       # (default robot-2, robot-3, ...; the first is robot-1)
+      #   start: [x, y]
+      #   goal: [x, y]
+      #   heading_deg: 0.0
+      #   robot: {}           # the robot: keys that differ from the first's
+      #   controller: {}      # name, params (default: the first's)
+
+Each robot sees the others only through its own scan (as moving discs; they do not see
+what it plans), and the people who react see every robot (:mod:`navlab.sim.fleet`).
 
 Every section but ``map``, ``start`` and ``goal`` may be left out (the defaults are
 shown above).
@@ -125,7 +135,7 @@ TEMPORAL_PLANNERS = ("sipp",)
 REPLANNERS = ("scratch", "dstar-lite", "lpastar")
 
 _TOP = ("name", "description", "map", "world", "robot", "start", "heading_deg", "goal",
-        "goal_tolerance", "sensor", "perception", "planner", "controller", "sim")
+        "goal_tolerance", "sensor", "perception", "planner", "controller", "sim", "robots")
 
 
 @dataclass(frozen=True)
@@ -197,6 +207,15 @@ class Scenario:
     controller_params: Mapping[str, Any]
     sim: SimConfig
     perception: PerceptionConfig = PerceptionConfig()
+    #: this robot's name, and the other robots of the scenario (each a scenario of its
+    #: own: start, goal, heading, robot, controller; the rest shared)
+    robot_name: str = "robot-1"
+    others: tuple[Scenario, ...] = ()
+
+    @property
+    def fleet(self) -> tuple[Scenario, ...]:
+        """Every robot's scenario, this one first."""
+        return (self, *self.others)
 
     def world(self) -> World:
         """The world this scenario describes."""
@@ -234,6 +253,11 @@ class Scenario:
         if time_limit is not None:
             s = replace(s, sim=replace(s.sim, time_limit=_num(time_limit, "--time-limit",
                                                                lo=0, strict=True)))
+        if s.others:          # the command line's choices are every robot's
+            s = replace(s, others=tuple(o.with_overrides(
+                controller=controller, planner=planner, time_limit=time_limit,
+                controller_params=controller_params, replanner=replanner,
+                prediction=prediction) for o in s.others))
         return s
 
 
@@ -551,6 +575,7 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
         if k != "kind":
             _field(doc, f"robot.{k}", _num, v, "", lo=-math.inf)
     robot = _field(doc, "robot", RobotSpec, **r)
+    robot_doc = r
 
     start = _field(doc, "start", _point, top["start"])
     goal = _field(doc, "goal", _point, top["goal"])
@@ -612,18 +637,7 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
         margin=_field(doc, "planner.margin", _num, pd.get("margin", 0.1), "", lo=0),
         replanner=replanner)
 
-    cd = _field(doc, "controller", _mapping, top.get("controller"), ("name", "params"))
-    cname = cd.get("name", "dwa")
-    from navlab.local import registry as controllers
-
-    _field(doc, "controller.name", controllers.get, cname)
-    params = cd.get("params") or {}
-    if not isinstance(params, dict):
-        raise doc.error("controller.params", "must be a mapping of parameters")
-    from navlab.local.base import check_params
-
-    cls = controllers.get(cname)
-    _field(doc, "controller.params", check_params, cname, params, cls.defaults, cls.choices)
+    cname, params = _controller(doc, "controller", top.get("controller"), "dwa", {})
 
     sm = _field(doc, "sim", _mapping, top.get("sim"),
                 ("dt", "time_limit", "on_collision", "stuck_time", "stuck_distance"))
@@ -650,7 +664,78 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
         clear_static=bool(sd.get("clear_static", False)), planner=planner,
         controller=cname, controller_params=dict(params), sim=sim, perception=perception)
     _check_endpoints(doc, scen)
+    if top.get("robots"):
+        scen = replace(scen, others=_robots(doc, top["robots"], scen, robot_doc))
     return scen
+
+
+def _controller(doc: _Doc, key: str, value: Any, name: str,
+                params: Mapping[str, Any]) -> tuple[str, dict[str, Any]]:
+    """``controller: {name, params}`` checked; missing keys from ``name`` and ``params``."""
+    cd = _field(doc, key, _mapping, value, ("name", "params"))
+    cname = cd.get("name", name)
+    from navlab.local import registry as controllers
+
+    _field(doc, f"{key}.name", controllers.get, cname)
+    own = cd.get("params")
+    if own is None:
+        own = dict(params) if cname == name else {}
+    if not isinstance(own, dict):
+        raise doc.error(f"{key}.params", "must be a mapping of parameters")
+    from navlab.local.base import check_params
+
+    cls = controllers.get(cname)
+    _field(doc, f"{key}.params", check_params, cname, own, cls.defaults, cls.choices)
+    return cname, dict(own)
+
+
+def _robots(doc: _Doc, items: Any, first: Scenario,
+            robot_doc: Mapping[str, Any]) -> tuple[Scenario, ...]:
+    """The ``robots:`` list, each robot a copy of the first's scenario.
+
+    Its own start, goal, heading, robot and controller; starts clear of one another.
+    """
+    if not isinstance(items, list):
+        raise doc.error("robots", "must be a list of robots (start, goal, ...)")
+    out: list[Scenario] = []
+    names = {first.robot_name}
+    robot_keys = ("kind", *(k for k in RobotSpec.__dataclass_fields__ if k != "kind"))
+    for i, item in enumerate(items):
+        key = f"robots[{i}]"
+        d = _field(doc, key, _mapping, item,
+                   ("name", "start", "goal", "heading_deg", "robot", "controller"))
+        for req in ("start", "goal"):
+            if req not in d:
+                raise doc.error(key, f"{req}: missing (each robot needs a start and a goal)")
+        name = str(d.get("name") or f"robot-{i + 2}")
+        if name in names:
+            raise doc.error(f"{key}.name", f"{name!r} is another robot's name too")
+        names.add(name)
+        own = _field(doc, f"{key}.robot", _mapping, d.get("robot"), robot_keys)
+        if "kind" in own and own["kind"] not in KINDS:
+            raise doc.error(f"{key}.robot.kind",
+                            f"must be one of {', '.join(KINDS)}, got {own['kind']!r}")
+        for k, v in own.items():
+            if k != "kind":
+                _field(doc, f"{key}.robot.{k}", _num, v, "", lo=-math.inf)
+        robot = _field(doc, f"{key}.robot", RobotSpec, **{**robot_doc, **own})
+        start = _field(doc, f"{key}.start", _point, d["start"])
+        goal = _field(doc, f"{key}.goal", _point, d["goal"])
+        heading = math.radians(_field(doc, f"{key}.heading_deg", _num,
+                                      d.get("heading_deg", 0.0), ""))
+        cname, params = _controller(doc, f"{key}.controller", d.get("controller"),
+                                    first.controller, first.controller_params)
+        s = replace(first, robot=robot, start=(start[0], start[1]), heading=heading,
+                    goal=(goal[0], goal[1]), controller=cname, controller_params=params,
+                    robot_name=name)
+        _check_endpoints(doc, s, prefix=f"{key}.")
+        for o in (first, *out):
+            gap = math.hypot(s.start[0] - o.start[0], s.start[1] - o.start[1])
+            if gap < s.robot.radius + o.robot.radius:
+                raise doc.error(f"{key}.start", f"({s.start[0]:g}, {s.start[1]:g}) m: the "
+                                f"robot overlaps {o.robot_name} at its start")
+        out.append(s)
+    return tuple(out)
 
 
 def _perception(doc: _Doc, value: Any) -> PerceptionConfig:
@@ -676,7 +761,7 @@ def _perception(doc: _Doc, value: Any) -> PerceptionConfig:
     return PerceptionConfig(prediction=pred, tracker=dict(topts), **nums)
 
 
-def _check_endpoints(doc: _Doc, s: Scenario) -> None:
+def _check_endpoints(doc: _Doc, s: Scenario, prefix: str = "") -> None:
     """Start and goal on the map; the robot's disc at the start free in the true world."""
     from navlab.geometry.frame import Frame
 
@@ -684,13 +769,14 @@ def _check_endpoints(doc: _Doc, s: Scenario) -> None:
     xmin, xmax, ymin, ymax = f.extent
     for key, (x, y) in (("start", s.start), ("goal", s.goal)):
         if not (xmin <= x < xmax and ymin <= y < ymax):
-            raise doc.error(key, f"({x:g}, {y:g}) m is outside the map "
+            raise doc.error(prefix + key, f"({x:g}, {y:g}) m is outside the map "
                             f"(x in [{xmin:g}, {xmax:g}), y in [{ymin:g}, {ymax:g}) m)")
     world = s.world()
     gap = world.clearance(s.start[0], s.start[1], 0.0, s.robot.radius + 1.0)
     if gap < s.robot.radius:
-        raise doc.error("start", f"the robot (radius {s.robot.radius:g} m) at ({s.start[0]:g}, "
-                        f"{s.start[1]:g}) overlaps an obstacle ({gap:.3g} m from it)")
+        raise doc.error(prefix + "start", f"the robot (radius {s.robot.radius:g} m) at "
+                        f"({s.start[0]:g}, {s.start[1]:g}) overlaps an obstacle "
+                        f"({gap:.3g} m from it)")
 
 
 # ------------------------------------------------------------------ loading

@@ -38,7 +38,7 @@ from navlab.geometry.sweep import (
     _obstacle_distance,
 )
 from navlab.sim.agents import MODES as _MODES
-from navlab.sim.agents import ReactiveDisc
+from navlab.sim.agents import ReactiveDisc, TracedDisc
 
 __all__ = ["MODES", "Contact", "MovingDisc", "Shape", "World", "rasterize"]
 
@@ -269,7 +269,7 @@ class World:
     """
 
     def __init__(self, known: GridMap, *, add: Sequence[Shape] = (),
-                 remove: Sequence[Shape] = (), moving: Sequence[MovingDisc | ReactiveDisc] = (),
+                 remove: Sequence[Shape] = (), moving: Sequence[MovingDisc | TracedDisc] = (),
                  edge_is_wall: bool = True) -> None:
         self.frame = Frame(known)
         self.known = known
@@ -332,7 +332,7 @@ class World:
         xy = np.array([m.position(t) for m in self.moving])
         v = np.zeros((len(self.moving), 2))
         for k, m in enumerate(self.moving):
-            if isinstance(m, ReactiveDisc):
+            if isinstance(m, TracedDisc):        # people who react, other robots
                 v[k] = m.velocity_at(t)
                 continue
             p = m.pieces(t, t + 1e-3)
@@ -407,7 +407,7 @@ class World:
         state = []
         for m in self.moving:
             q = m.position(t)
-            if isinstance(m, ReactiveDisc):
+            if isinstance(m, TracedDisc):
                 vx, vy = m.velocity_at(t)
             else:
                 p = m.pieces(t, t + 1e-3)

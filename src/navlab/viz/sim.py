@@ -214,6 +214,23 @@ def _draw_tracks(ax: Any, moving: Any, fontsize: float) -> None:
                     fontsize=fontsize, zorder=8)
 
 
+#: the other robots of a fleet (``robots:``), one colour each
+OTHER_ROBOT_COLORS = ("#8c564b", "#1a237e", "#7f7f00", "#bf5b17", "#5c5c5c", "#2e7d32")
+
+
+def _people(w: Any) -> list[Any]:
+    """The world's moving obstacles that are people (a fleet's other robots apart)."""
+    from navlab.sim.agents import RobotDisc
+
+    return [m for m in w.moving if not isinstance(m, RobotDisc)]
+
+
+def _others(run: SimRun) -> list[tuple[str, SimRun, dict[str, Any], str]]:
+    """A fleet's other robots: ``(name, run, summary, colour)`` each."""
+    return [(rb["name"], r, rb, OTHER_ROBOT_COLORS[k % len(OTHER_ROBOT_COLORS)])
+            for k, (r, rb) in enumerate(zip(run.fleet_runs[1:], run.robots[1:], strict=True))]
+
+
 def _trajectory_segments(
     traj: NDArray[np.float64],
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
@@ -302,6 +319,22 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
             cb.set_label(f"speed (0 to {vmax:.2f} m/s)", fontsize=font_pt(fig))
             cb.ax.tick_params(labelsize=font_pt(fig))
             cb.set_ticks([0, 1], labels=["0", f"{vmax:.2f}"])
+        if first.robots:
+            handles.append(Line2D([], [], color="#21918c", lw=2.2,
+                                  label=f"{first.robots[0]['name']} (coloured by speed): "
+                                  f"{first.robots[0]['reason']}"))
+        for name, other, rb, col in _others(first):
+            tr = other.trajectory
+            ax.plot(tr[:, 1], tr[:, 2], color=col, lw=1.8, ls="--", zorder=4)
+            ax.plot(tr[0, 1], tr[0, 2], marker="o", ms=7, color=col, mec="black", zorder=8,
+                    ls="none")
+            ax.plot(other.goal[0], other.goal[1], marker="*", ms=12, color=col, mec="black",
+                    zorder=8, ls="none")
+            ax.add_patch(Circle((tr[-1, 1], tr[-1, 2]), other.radius, fill=False, ec=col,
+                                lw=1.2, zorder=5))
+            handles.append(Line2D([], [], color=col, lw=1.8, ls="--", marker="*", ms=9,
+                                  mec="black", label=f"{name}: {rb['reason']} (start o, "
+                                  f"goal *)"))
     else:
         for n, (run, col) in enumerate(zip(items, colors, strict=True)):
             tr = run.trajectory
@@ -333,17 +366,18 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
     # moving obstacles: their tracks over the run and where they are at its end
     w = first.world
     assert w is not None
-    if w.moving:
+    people = _people(w)
+    if people:
         tmax = max(r.time_s for r in items)
         ts = np.linspace(0.0, tmax, 200)
-        for m in w.moving:
+        for m in people:
             tr = np.array([m.position(t) for t in ts])
             ax.plot(tr[:, 0], tr[:, 1], ls=":", color=MOVING_COLOR, lw=1.2, zorder=3)
             q = m.position(tmax)
             ax.add_patch(Circle((q[0], q[1]), m.radius, color=MOVING_COLOR, alpha=0.45,
                                 zorder=5))
         handles.append(Patch(color=MOVING_COLOR, alpha=0.45,
-                             label=f"moving obstacles ({len(w.moving)}) at the end, dotted tracks"))
+                             label=f"moving obstacles ({len(people)}) at the end, dotted tracks"))
     tr0 = first.trajectory
     ax.plot(tr0[0, 1], tr0[0, 2], marker="o", ms=9, color=START_COLOR, mec="black", zorder=8,
             ls="none")
@@ -352,8 +386,10 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
     handles = [
         *_map_handles(first, v, learned),
         *handles,
-        Line2D([], [], marker="o", color=START_COLOR, mec="black", ls="none", label="start"),
-        Line2D([], [], marker="*", color=GOAL_COLOR, mec="black", ls="none", ms=12, label="goal"),
+        Line2D([], [], marker="o", color=START_COLOR, mec="black", ls="none",
+               label="start" + (f" ({first.robots[0]['name']})" if first.robots else "")),
+        Line2D([], [], marker="*", color=GOAL_COLOR, mec="black", ls="none", ms=12,
+               label="goal" + (f" ({first.robots[0]['name']})" if first.robots else "")),
     ]
     if any(ev["kind"] == "collision" for r in items for ev in r.events):
         handles.append(Line2D([], [], marker="x", color="red", mew=2.5, ls="none",
@@ -365,7 +401,14 @@ def plot_run(runs: SimRun | Sequence[SimRun], path: str | os.PathLike[str] | Non
         handles.append(Patch(fc="#555555", ec="none", alpha=0.7,
                              label="learned: occupancy probability (darker: surer)"))
     if title is None:
-        if single:
+        if single and first.robots:
+            r = first
+            arrived = sum(1 for rb in r.robots if rb["success"])
+            title = (f"{r.scenario}: {len(r.robots)} robots, {r.controller}"
+                     + (f" + {r.planner}" if r.planner != "none" else " alone")
+                     + f", seed {r.seed}: {arrived} of {len(r.robots)} reached their goals, "
+                     f"{sum(rb['collisions'] for rb in r.robots)} collisions")
+        elif single:
             r = first
             title = (f"{r.scenario}: {r.controller}"
                      + (f" + {r.planner}" if r.planner != "none" else " alone")
@@ -448,13 +491,15 @@ class _Animation:
             *([Patch(color=LEARNED_COLOR, alpha=0.55, label="learned by the robot")]
               if learned_any and not run.probability_record else []),
             Line2D([], [], color=ROBOT_COLOR, marker="o", ms=8, ls="none", alpha=0.7,
-                   label="robot"),
+                   label=run.robots[0]["name"] if run.robots else "robot"),
             Line2D([], [], color="#1f77b4", lw=1.6, label="trajectory"),
             Line2D([], [], color=PLAN_COLOR, lw=1.2, ls="--", label="global plan"),
             *([Line2D([], [], color=SCAN_COLOR, marker=".", lw=0.6, label="scan: beams, returns")]
               if self.scans or self.frame_scans else []),
             *([Patch(color=MOVING_COLOR, alpha=0.6, label="moving obstacle (true)")]
-              if w.moving else []),
+              if _people(w) else []),
+            *[Line2D([], [], color=col, marker="o", ms=8, ls="--", alpha=0.7,
+                     label=f"{name} (its own stack)") for name, _r, _rb, col in _others(run)],
             *([Line2D([], [], color=TRACK_COLOR, ls="--", marker=">", ms=5,
                       label="tracked: id, 1 s of velocity, 1-3 s ahead")]
               if self.tracked_any else []),
@@ -528,10 +573,21 @@ class _Animation:
                     [np.array([o, q]) for q in p[::every]], colors=SCAN_COLOR, linewidths=0.4,
                     alpha=0.35, zorder=2))
                 ax.scatter(p[:, 0], p[:, 1], s=3, color=SCAN_COLOR, zorder=2, linewidths=0)
-        for m in w.moving:
+        for m in _people(w):
             q = m.position(t)
             ax.add_patch(Circle((q[0], q[1]), m.radius, color=MOVING_COLOR, alpha=0.6,
                                 zorder=5))
+        for _name, other, _rb, col in _others(run):
+            tr = other.trajectory
+            j = max(int(np.searchsorted(tr[:, 0], t, side="right")) - 1, 0)
+            ax.plot(tr[:j + 1, 1], tr[:j + 1, 2], color=col, lw=1.2, ls="--", zorder=4)
+            ax.add_patch(Circle((tr[j, 1], tr[j, 2]), max(other.radius, self.robot_r),
+                                color=col, alpha=0.7, zorder=6))
+            ax.plot([tr[j, 1], tr[j, 1] + self.robot_r * math.cos(tr[j, 3])],
+                    [tr[j, 2], tr[j, 2] + self.robot_r * math.sin(tr[j, 3])],
+                    color="black", lw=1.0, zorder=7)
+            ax.plot(other.goal[0], other.goal[1], marker="*", ms=11, color=col,
+                    mec="black", zorder=8, ls="none")
         mv = self.predicted.get(float(t))
         if mv is not None and len(mv):
             _draw_tracks(ax, mv, font_pt(self.fig, 8))
