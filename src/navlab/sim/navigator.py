@@ -26,8 +26,9 @@ when the blocker moves, up to 20 s when it stands), when the
 robot makes no progress (``stuck``: three times with a planner, which re-plans in
 between; without a planner, a controller that judges its own progress, as the Bugs
 do when they go round an obstacle away from the goal, is stuck only when it stops
-moving) or when the controller says the goal cannot be reached
-(``goal unreachable``).
+moving; but no progress while a predicted moving obstacle was within 1 m of the robot's
+disc most of the time is waiting for people, a ``wait`` event, not stuck) or when the
+controller says the goal cannot be reached (``goal unreachable``).
 
 A scenario with ``robots:`` runs them all in one world, each with a stack of its own,
 in lockstep (:class:`Fleet`).
@@ -70,6 +71,7 @@ _NO_PATH_RETRY = 0.5      # seconds between attempts while there is none
 _WAIT_STANDING = 20.0     # seconds to wait for a tracked thing standing in the way to go
 _REPLAN_PAUSE = 1.0       # seconds between re-plans asked for by the controller
 _MAX_STUCK = 3            # stuck events (each followed by a re-plan) before giving up
+_CROWDED = 1.0            # metres: a predicted mover this near makes no progress waiting
 
 
 @dataclass(frozen=True)
@@ -579,6 +581,8 @@ class Navigation:
         self._stuck_events = 0
         self._best_progress = math.inf
         self._best_at = 0.0
+        self._window_steps = 0      # periods since the last progress ...
+        self._crowded_steps = 0     # ... with a moving obstacle within _CROWDED
         self._next_scan_keep = 0.0
         self._retry_at = 0.0
         #: one-time work so far, ms (kernels compiled or loaded, the warm-up step): all,
@@ -816,8 +820,26 @@ class Navigation:
             self.progress(self.t, scen.sim.time_limit)
         # ---- progress
         m = self._progress_metric()
+        self._window_steps += 1
+        if len(self.moving):
+            xy, rad = self.moving.at(0.0)
+            near = np.hypot(xy[:, 0] - state.x, xy[:, 1] - state.y) - rad
+            self._crowded_steps += bool(near.min() - robot.radius < _CROWDED)
         if m < self._best_progress - scen.sim.stuck_distance:
             self._best_progress, self._best_at = m, self.t
+            self._window_steps = self._crowded_steps = 0
+            if self._waiting_for == "crowd":
+                self._waiting_for = None
+        elif self.t - self._best_at >= scen.sim.stuck_time and (
+                2 * self._crowded_steps >= self._window_steps):
+            # hemmed in by people who move: waiting is a plan, not being stuck
+            if self._waiting_for != "crowd":
+                self._waiting_for = "crowd"
+                self._log("wait", f"less than {scen.sim.stuck_distance:g} m of progress in "
+                          f"{scen.sim.stuck_time:g} s, with people who move within "
+                          f"{_CROWDED:g} m most of the time; waiting for them")
+            self._best_progress, self._best_at = m, self.t
+            self._window_steps = self._crowded_steps = 0
         elif self.t - self._best_at >= scen.sim.stuck_time:
             self._stuck_events += 1
             self._log("stuck", f"less than {scen.sim.stuck_distance:g} m of progress in "
@@ -827,6 +849,7 @@ class Navigation:
                 return "stuck"
             self._want_replan = "stuck"
             self._best_progress, self._best_at = m, self.t
+            self._window_steps = self._crowded_steps = 0
         return None
 
     def _way_blocked_by(self, state: State, goal: tuple[float, float]) -> str | None:
