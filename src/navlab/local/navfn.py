@@ -4,8 +4,14 @@ NF1 of Barraquand and Latombe, as the global dynamic window approach uses it (Br
 and Khatib 1999): a wavefront (here Dijkstra with octile moves,
 :func:`navlab.distance_field`) from the goal over the known map with its obstacles
 grown by the robot's radius, in metres. It has no local minima: from every cell that
-can reach the goal, some neighbour is lower. It is rebuilt only when the known map
-changes (its :attr:`~navlab.perception.known_map.KnownMap.version`).
+can reach the goal, some neighbour is lower. It is brought up to date only when the
+known map changes (its :attr:`~navlab.perception.known_map.KnownMap.version`), and then
+incrementally: growing the obstacles (a Euclidean distance transform of the whole map,
+most of a rebuild's time) is redone only in a window round the changed cells, the
+radius plus a cell beyond them, from the obstacles within a radius and a cell more (no
+other can reach the window); the same cells as growing the whole map
+(:class:`~navlab.cspace.CSpace`), to the last one. The wavefront over the grown map is
+run again in full (a fraction of a millisecond on a 100 x 100 map).
 
 Values between cell centres are bilinear over the finite corners; the descent
 direction is minus the gradient of that interpolant.
@@ -47,31 +53,85 @@ class NavigationFunction:
         self._version = -1
         self._known_id = -1
         self.field: NDArray[np.float64] | None = None
-        self.rebuilds = 0
+        self.rebuilds = 0           # the obstacles grown over the whole map
+        self.repairs = 0            # ... in a window round the changed cells
+        self._occ: NDArray[np.bool_] | None = None       # the known map's, last update
+        self._inflated: NDArray[np.bool_] | None = None  # ... grown by the radius
 
     def update(self, known: KnownMap) -> NDArray[np.float64]:
         """The field ``[row, col]`` in metres for the known map as it is now."""
         same = known.version == self._version and id(known) == self._known_id
         if self.field is not None and same:
             return self.field
-        from navlab.cspace import CSpace
         from navlab.planners.graph.best_first import distance_field
 
         grid = known.grid
         f = known.frame
+        occ = np.asarray(grid.occupancy, dtype=bool)
+        if (self._occ is None or id(known) != self._known_id
+                or self._occ.shape != occ.shape or not self._repair(occ, f.res)):
+            self._inflated = self._grow(occ, f.res)
+            self.rebuilds += 1
+        self._occ = occ.copy()
         goal = f.cell_of(*self.goal)
         field = np.full(grid.shape, np.inf)
         if grid.in_bounds(goal):
-            for r in (self.radius, 0.0):
-                space: GridMap = CSpace(grid, r, edge_is_wall=True).inflated if r > 0 else grid
+            assert self._inflated is not None
+            for space in (grid.replace(occupancy=self._inflated), grid):
                 if space.is_free(goal):
                     field = distance_field(space, goal) * f.res
                     break
         self.field = field
         self._version = known.version
         self._known_id = id(known)
-        self.rebuilds += 1
         return field
+
+    def _grow(self, occ: NDArray[np.bool_], res: float) -> NDArray[np.bool_]:
+        """The whole map's obstacles grown by the radius (:class:`CSpace`, edge a wall)."""
+        from navlab.cspace import CSpace
+
+        if self.radius <= 0:
+            return occ.copy()
+        g = GridMap.from_occupancy(occ, resolution=res)
+        return np.array(CSpace(g, self.radius, edge_is_wall=True).inflated.occupancy,
+                        dtype=bool)
+
+    def _repair(self, occ: NDArray[np.bool_], res: float) -> bool:
+        """Grow the obstacles again round the cells that changed since the last update.
+
+        ``False`` when the changes span most of the map (the caller grows it all).
+        """
+        from navlab.cspace.clearance import clearance_cells
+        from navlab.cspace.space import _TOL
+
+        assert self._occ is not None and self._inflated is not None
+        rows, cols = np.nonzero(occ != self._occ)
+        if not len(rows):
+            return True
+        if self.radius <= 0:
+            self._inflated = occ.copy()
+            self.repairs += 1
+            return True
+        h, w = occ.shape
+        r_cells = self.radius / res
+        reach = int(np.ceil(r_cells)) + 1
+        # the window whose cells can change, and the obstacles that can reach it
+        a0, a1 = max(rows.min() - reach, 0), min(rows.max() + reach, h - 1)
+        b0, b1 = max(cols.min() - reach, 0), min(cols.max() + reach, w - 1)
+        if (a1 - a0 + 1) * (b1 - b0 + 1) > 0.5 * h * w:
+            return False
+        p0, p1 = max(a0 - reach, 0), min(a1 + reach, h - 1)
+        q0, q1 = max(b0 - reach, 0), min(b1 + reach, w - 1)
+        sub = occ[p0:p1 + 1, q0:q1 + 1]
+        clr = clearance_cells(GridMap.from_occupancy(sub), edge_is_wall=False)
+        # the map's edge is a wall: a cell centre is i + 1/2 cells from the left edge
+        jj = np.arange(p0, p1 + 1)[:, None]
+        ii = np.arange(q0, q1 + 1)[None, :]
+        edge = np.minimum(np.minimum(ii + 0.5, w - ii - 0.5), np.minimum(jj + 0.5, h - jj - 0.5))
+        blocked = sub | (np.minimum(clr, edge) <= r_cells + _TOL)
+        self._inflated[a0:a1 + 1, b0:b1 + 1] = blocked[a0 - p0:a1 - p0 + 1, b0 - q0:b1 - q0 + 1]
+        self.repairs += 1
+        return True
 
     def _corners(self, known: KnownMap, pts: ArrayLike) -> tuple[NDArray[np.float64], ...]:
         field = self.update(known)

@@ -434,4 +434,5 @@ class DWA(Controller):
             out["stalls_broken"] = self.unstalls
         if self._nf is not None:
             out["navigation_function_rebuilds"] = self._nf.rebuilds
+            out["navigation_function_repairs"] = self._nf.repairs
         return out
