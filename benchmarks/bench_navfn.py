@@ -37,7 +37,7 @@ def scene(size: int, seed: int) -> KnownMap:
     rng = np.random.default_rng(seed)
     occ = rng.random((size, size)) < 0.04
     occ[size // 2, : size * 2 // 3] = True
-    occ[:2, :2] = occ[-2:, -2:] = False
+    occ[:8, :8] = occ[-8:, -8:] = False
     return KnownMap(GridMap.from_occupancy(occ, resolution=0.1))
 
 
@@ -53,7 +53,7 @@ def change(known: KnownMap, rng: np.random.Generator) -> None:
 
 def run(size: int, repeat: int) -> dict[str, float]:
     known = scene(size, size)
-    goal = (0.05 * size - 0.1, 0.1)
+    goal = (0.1 * size - 0.45, 0.45)
     nf = NavigationFunction(goal, 0.2)
     nf.update(known)
     NavigationFunction(goal, 0.2).update(known)   # every kernel loaded
@@ -70,6 +70,7 @@ def run(size: int, repeat: int) -> dict[str, float]:
         assert (np.isfinite(a) == fin).all() and np.allclose(a[fin], b[fin], atol=1e-12)
         rep.append(1e3 * (t1 - t0))
         reb.append(1e3 * (t2 - t1))
+    assert nf.wave_repairs > 0
     return {"size": size, "repaired_ms": statistics.median(rep),
             "rebuilt_ms": statistics.median(reb), "repairs": nf.repairs,
             "rebuilds": nf.rebuilds}

@@ -37,6 +37,7 @@ def test_an_updated_field_is_the_field_built_afresh(seed, radius):
     rng = np.random.default_rng(seed)
     occ = rng.random((60, 80)) < 0.04
     occ[30:33, :50] = True
+    occ[48:, 68:] = False             # round the goal
     known = KnownMap(GridMap.from_occupancy(occ, resolution=0.1))
     goal = (7.55, 0.55)
     nf = NavigationFunction(goal, radius)
@@ -53,6 +54,7 @@ def test_an_updated_field_is_the_field_built_afresh(seed, radius):
         fin = np.isfinite(want)
         np.testing.assert_allclose(field[fin], want[fin], rtol=0, atol=1e-12)
     assert nf.rebuilds == 1 and nf.repairs >= 20, (nf.rebuilds, nf.repairs)
+    assert nf.wave_repairs >= 15, nf.wave_repairs
 
 
 def test_changes_over_most_of_the_map_are_grown_in_full():

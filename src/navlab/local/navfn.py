@@ -10,8 +10,13 @@ incrementally: growing the obstacles (a Euclidean distance transform of the whol
 most of a rebuild's time) is redone only in a window round the changed cells, the
 radius plus a cell beyond them, from the obstacles within a radius and a cell more (no
 other can reach the window); the same cells as growing the whole map
-(:class:`~navlab.cspace.CSpace`), to the last one. The wavefront over the grown map is
-run again in full (a fraction of a millisecond on a 100 x 100 map).
+(:class:`~navlab.cspace.CSpace`), to the last one. The wavefront is repaired too, as a
+dynamic shortest-path tree is (Ramalingam and Reps 1996; the "raise" and "lower" waves
+of D* and of Kalra, Ferguson and Stentz's dynamic brushfire, 2006): the cells whose
+cost-to-go went through a cell now blocked, found in order of their old cost, are
+raised to infinity; then a Dijkstra from the cells round them and round the cells now
+free lowers every cost that can go down. The result is the wavefront run afresh, to
+rounding (1e-9 m).
 
 Values between cell centres are bilinear over the finite corners; the descent
 direction is minus the gradient of that interpolant.
@@ -19,13 +24,145 @@ direction is minus the gradient of that interpolant.
 
 from __future__ import annotations
 
+import math
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from navlab.core.grid import GridMap
+from navlab.core.jit import njit
 from navlab.perception.known_map import KnownMap
+from navlab.planners.graph._core import heap_pop, heap_push
 
 __all__ = ["NavigationFunction"]
+
+_DI = np.array([1, -1, 0, 0, 1, 1, -1, -1], dtype=np.int64)
+_DJ = np.array([0, 0, 1, -1, 1, -1, 1, -1], dtype=np.int64)
+_COST = np.array([1.0, 1.0, 1.0, 1.0] + [math.sqrt(2.0)] * 4)
+
+
+@njit(cache=True, nogil=True)
+def _edge(blk: Any, j: int, i: int, d: int, h: int, w: int) -> int:  # pragma: no cover
+    """The neighbour of cell ``(j, i)`` in direction ``d`` if the move is allowed, else -1.
+
+    Octile moves between free cells; a diagonal needs both orthogonal cells free (no
+    corner cutting, :class:`~navlab.core.problem.MoveModel`'s default).
+    """
+    jj, ii = j + _DJ[d], i + _DI[d]
+    if jj < 0 or ii < 0 or jj >= h or ii >= w or blk[jj, ii]:
+        return -1
+    if d >= 4 and (blk[j, ii] or blk[jj, i]):
+        return -1
+    return jj * w + ii
+
+
+@njit(cache=True, nogil=True)
+def _repair_wavefront(g: Any, old: Any, new: Any, rows: Any, cols: Any,
+                      tol: float) -> int:  # pragma: no cover
+    """Bring ``g`` (cells, the wavefront on ``old``) to the wavefront on ``new``, in place.
+
+    ``rows, cols``: the cells whose blocked state differs. Returns the cells raised.
+    """
+    h, w = g.shape
+    n_cells = h * w
+    g0 = g.copy()                           # the old costs: the raise wave's order
+    raised = np.zeros(n_cells, dtype=np.bool_)
+    done = np.zeros(n_cells, dtype=np.bool_)
+    cap = 8 * n_cells + 64
+    keys = np.empty(cap)
+    vals = np.empty(cap, dtype=np.int64)
+    n = 0
+    n_raised = 0
+    # the raise wave, from the cells now blocked
+    for k in range(len(rows)):
+        j, i = rows[k], cols[k]
+        if new[j, i] and not old[j, i]:
+            u = j * w + i
+            g[j, i] = np.inf
+            if np.isfinite(g0[j, i]):
+                raised[u] = True
+                n_raised += 1
+            done[u] = True
+            for d in range(8):
+                jj, ii = j + _DJ[d], i + _DI[d]
+                if 0 <= jj < h and 0 <= ii < w and not new[jj, ii] and np.isfinite(g0[jj, ii]):
+                    n = heap_push(keys, vals, n, g0[jj, ii], jj * w + ii)
+    while n > 0:
+        u = vals[0]
+        n = heap_pop(keys, vals, n)
+        if done[u]:
+            continue
+        done[u] = True
+        j, i = u // w, u % w
+        gu = g0[j, i]
+        if gu == 0.0:                       # the goal
+            continue
+        ok = False
+        for d in range(8):
+            v = _edge(new, j, i, d, h, w)
+            if v >= 0 and not raised[v]:
+                gv = g0[v // w, v % w]
+                if gv < gu and abs(gv + _COST[d] - gu) <= tol:
+                    ok = True
+                    break
+        if ok:
+            continue
+        raised[u] = True
+        n_raised += 1
+        g[j, i] = np.inf
+        for d in range(8):
+            jj, ii = j + _DJ[d], i + _DI[d]
+            if 0 <= jj < h and 0 <= ii < w and not new[jj, ii]:
+                v = jj * w + ii
+                if not done[v] and g0[jj, ii] > gu and np.isfinite(g0[jj, ii]):
+                    n = heap_push(keys, vals, n, g0[jj, ii], v)
+    # the lower wave: seeded round the raised cells and the cells now free
+    n = 0
+    seeds = np.zeros(n_cells, dtype=np.bool_)
+    for u in range(n_cells):
+        if raised[u]:
+            seeds[u] = True
+    for k in range(len(rows)):
+        j, i = rows[k], cols[k]
+        if old[j, i] and not new[j, i]:
+            seeds[j * w + i] = True
+            for d in range(8):
+                jj, ii = j + _DJ[d], i + _DI[d]
+                if 0 <= jj < h and 0 <= ii < w and not new[jj, ii]:
+                    seeds[jj * w + ii] = True
+    for u in range(n_cells):
+        if not seeds[u]:
+            continue
+        j, i = u // w, u % w
+        if new[j, i]:
+            continue
+        best = g[j, i]
+        for d in range(8):
+            v = _edge(new, j, i, d, h, w)
+            if v >= 0:
+                c = g[v // w, v % w] + _COST[d]
+                if c < best:
+                    best = c
+        if best < np.inf:
+            g[j, i] = best
+            n = heap_push(keys, vals, n, best, u)
+    while n > 0:
+        gu = keys[0]
+        u = vals[0]
+        n = heap_pop(keys, vals, n)
+        j, i = u // w, u % w
+        if gu > g[j, i]:
+            continue                        # a stale entry
+        for d in range(8):
+            v = _edge(new, j, i, d, h, w)
+            if v >= 0:
+                c = gu + _COST[d]
+                jv, iv = v // w, v % w
+                if c < g[jv, iv]:
+                    g[jv, iv] = c
+                    n = heap_push(keys, vals, n, c, v)
+    return n_raised
 
 
 class NavigationFunction:
@@ -55,8 +192,10 @@ class NavigationFunction:
         self.field: NDArray[np.float64] | None = None
         self.rebuilds = 0           # the obstacles grown over the whole map
         self.repairs = 0            # ... in a window round the changed cells
+        self.wave_repairs = 0       # the wavefront repaired (not run afresh)
         self._occ: NDArray[np.bool_] | None = None       # the known map's, last update
         self._inflated: NDArray[np.bool_] | None = None  # ... grown by the radius
+        self._g: NDArray[np.float64] | None = None       # the wavefront on it, cells
 
     def update(self, known: KnownMap) -> NDArray[np.float64]:
         """The field ``[row, col]`` in metres for the known map as it is now."""
@@ -68,19 +207,34 @@ class NavigationFunction:
         grid = known.grid
         f = known.frame
         occ = np.asarray(grid.occupancy, dtype=bool)
+        before = None if self._inflated is None else self._inflated.copy()
         if (self._occ is None or id(known) != self._known_id
                 or self._occ.shape != occ.shape or not self._repair(occ, f.res)):
             self._inflated = self._grow(occ, f.res)
             self.rebuilds += 1
+            before = None
         self._occ = occ.copy()
         goal = f.cell_of(*self.goal)
-        field = np.full(grid.shape, np.inf)
-        if grid.in_bounds(goal):
-            assert self._inflated is not None
-            for space in (grid.replace(occupancy=self._inflated), grid):
-                if space.is_free(goal):
-                    field = distance_field(space, goal) * f.res
-                    break
+        assert self._inflated is not None
+        grown = self._inflated
+        if not grid.in_bounds(goal):
+            g = np.full(grid.shape, np.inf)
+        elif not grown[goal[1], goal[0]]:
+            if before is not None and self._g is not None and not before[goal[1], goal[0]]:
+                rows, cols = np.nonzero(before != grown)
+                g = self._g
+                if len(rows):
+                    _repair_wavefront(g, before, grown, rows.astype(np.int64),
+                                      cols.astype(np.int64), 1e-9)
+                    self.wave_repairs += 1
+            else:
+                g = distance_field(grid.replace(occupancy=grown), goal)
+            self._g = g
+        else:  # the goal in the grown obstacles: the map as it is (and nothing kept)
+            self._g = None
+            g = (distance_field(grid, goal) if grid.is_free(goal)
+                 else np.full(grid.shape, np.inf))
+        field = g * f.res
         self.field = field
         self._version = known.version
         self._known_id = id(known)
