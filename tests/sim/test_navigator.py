@@ -99,3 +99,19 @@ def test_reasons_are_the_documented_ones():
                     "steps", "moving_obstacles", "compute_ms_median", "compute_ms_max"):
             assert key in d
         assert d["time_s"] == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("name", ["closed-door", "u-trap"])
+def test_the_global_dwa_alone_goes_round_by_its_navigation_function(name):
+    """Without a global planner, the global DWA's navigation function (repaired as the
+    scans show the door shut, or the U) leads it round; its progress is measured along
+    that function, so going away from the goal to get round is not being stuck. The
+    classic DWA alone is caught in the U."""
+    scen = load_scenario(name).with_overrides(planner="none", controller="dwa",
+                                              controller_params={"objective": "global"})
+    run = simulate(scen, seed=0)
+    assert run.reason == "goal reached" and run.collisions == 0, (run.reason, run.events[-3:])
+    report = run.controller_report
+    assert report["navigation_function_repairs"] > 0
+    classic = simulate(load_scenario("u-trap").with_overrides(planner="none"), seed=0)
+    assert classic.reason == "stuck"

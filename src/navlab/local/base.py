@@ -174,6 +174,16 @@ class Controller:
         self._yields = 0
         self._yielding = False
 
+    def cost_to_go(self, x: float, y: float) -> float | None:
+        """Metres still to go from ``(x, y)`` by the controller's own measure, if it has one.
+
+        ``None`` (the default): it has none, and the navigator measures progress along
+        the global path, or (without one) as the straight distance to the goal. The
+        global DWA answers its navigation function's value: going round a wall away
+        from the goal is progress.
+        """
+        return None
+
     def emit(self, kind: str, note: str = "", **extra: Any) -> None:
         """Record an event of this step for the run (``kind``, a note, JSON-able extras)."""
         self._events.append({"kind": kind, "note": note, **extra})

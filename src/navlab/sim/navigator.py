@@ -581,6 +581,7 @@ class Navigation:
         self._stuck_events = 0
         self._best_progress = math.inf
         self._best_at = 0.0
+        self._last_metric = math.inf
         self._window_steps = 0      # periods since the last progress ...
         self._crowded_steps = 0     # ... with a moving obstacle within _CROWDED
         self._next_scan_keep = 0.0
@@ -602,6 +603,9 @@ class Navigation:
         if cursor is not None:
             cursor.update((st.x, st.y))
             return cursor.remaining + math.hypot(*(cursor.point_at(cursor.s) - (st.x, st.y)))
+        own = self.ctrl.cost_to_go(st.x, st.y)   # the global DWA's navigation function
+        if own is not None:
+            return own
         return math.hypot(self.goal[0] - st.x, self.goal[1] - st.y)
 
     def _log(self, kind: str, note: str = "", **extra: Any) -> None:
@@ -820,6 +824,12 @@ class Navigation:
             self.progress(self.t, scen.sim.time_limit)
         # ---- progress
         m = self._progress_metric()
+        if m > self._last_metric + 1.5 * robot.max_speed * dt + 1e-9:
+            # farther than the robot can have gone: the measure changed under it (the
+            # global DWA's navigation function on a map that now shows a wall)
+            self._best_progress, self._best_at = m, self.t
+            self._window_steps = self._crowded_steps = 0
+        self._last_metric = m
         self._window_steps += 1
         if len(self.moving):
             xy, rad = self.moving.at(0.0)

@@ -187,6 +187,7 @@ class DWA(Controller):
                  if self.params["objective"] == "classic" else ("vel", "nf", "dnf", "goal"))
         self._names = names
         self._weights = np.array([float(self.params[k]) for k in names])
+        self._known: Any = None                    # the last step's known map
         self._stalled = 0.0                        # seconds standing by its own choice
         self._unstall_from: tuple[float, float] | None = None
         self.unstalls = 0
@@ -347,6 +348,7 @@ class DWA(Controller):
     def step(self, obs: Observation) -> Command:
         """One control period (see the module notes)."""
         cands, ev, sc, mvr, k, status, mv = self._window(obs, full=self.record)
+        self._known = obs.known
         self.steps += 1
         self._last_movers = len(mv)
         self._last_status = status
@@ -378,6 +380,13 @@ class DWA(Controller):
                 om = max(-self.robot.max_omega, min(self.robot.max_omega, 2.0 * err))
             return Command(v=sp, omega=om, vx=float(c[0]), vy=float(c[1]))
         return Command(v=float(c[0]), omega=float(c[1]))
+
+    def cost_to_go(self, x: float, y: float) -> float | None:
+        """The navigation function's value at ``(x, y)`` (``global`` only; else ``None``)."""
+        if self._nf is None or self._known is None:
+            return None
+        v = float(self._nf.values(self._known, [(x, y)])[0])
+        return v if math.isfinite(v) else None
 
     def _unstall(self, obs: Observation, cands: np.ndarray, sc: np.ndarray, k: int,
                  movers: int) -> int:
