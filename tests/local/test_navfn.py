@@ -68,3 +68,51 @@ def test_changes_over_most_of_the_map_are_grown_in_full():
     assert nf.rebuilds == 2 and nf.repairs == 0
     np.testing.assert_array_equal(
         nf._inflated, CSpace(known.grid, 0.2, edge_is_wall=True).inflated.occupancy)
+
+
+def _reference(field, frame, pts):
+    """Bilinear values and descent, written with whole-array numpy (the old code)."""
+    c = frame.to_cell(np.asarray(pts, dtype=np.float64))
+    h, w = field.shape
+    i0, j0 = np.floor(c[:, 0]).astype(int), np.floor(c[:, 1]).astype(int)
+    fx, fy = c[:, 0] - i0, c[:, 1] - j0
+    vals = np.full((len(c), 4), np.inf)
+    for k, (di, dj) in enumerate(((0, 0), (1, 0), (0, 1), (1, 1))):
+        ii, jj = i0 + di, j0 + dj
+        ok = (ii >= 0) & (jj >= 0) & (ii < w) & (jj < h)
+        vals[ok, k] = field[jj[ok], ii[ok]]
+    wts = np.stack([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy], axis=1)
+    fin = np.isfinite(vals)
+    wsum = np.where(fin, wts, 0.0).sum(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        v = np.where(fin, vals * wts, 0.0).sum(axis=1) / wsum
+    none = ~fin.any(axis=1)
+    v[none] = np.inf
+    edge = (wsum <= 0) & ~none
+    v[edge] = np.where(fin, vals, np.inf).min(axis=1)[edge]
+    top = np.where(none, 0.0, np.where(fin, vals, -np.inf).max(axis=1))[:, None]
+    filled = np.where(fin, vals, top + 2.0 * frame.res)
+    v00, v10, v01, v11 = filled.T
+    gx = (1 - fy) * (v10 - v00) + fy * (v11 - v01)
+    gy = (1 - fx) * (v01 - v00) + fx * (v11 - v10)
+    ang = np.arctan2(gy, -gx)
+    ang[(np.hypot(gx, gy) < 1e-12) | none] = np.nan
+    return v, ang
+
+
+def test_values_and_descent_are_the_bilinear_interpolant_of_the_field():
+    rng = np.random.default_rng(9)
+    occ = rng.random((30, 40)) < 0.04
+    occ[-6:, -6:] = False
+    known = KnownMap(GridMap.from_occupancy(occ, resolution=0.1))
+    nf = NavigationFunction((3.75, 0.25), 0.05)
+    field = nf.update(known)
+    pts = np.column_stack([rng.uniform(-0.2, 4.2, 4000), rng.uniform(-0.2, 3.2, 4000)])
+    pts[:50] = np.round(pts[:50], 1)                  # on cell boundaries
+    v, a = nf.at(known, pts)
+    rv, ra = _reference(field, known.frame, pts)
+    np.testing.assert_array_equal(np.isfinite(v), np.isfinite(rv))
+    np.testing.assert_allclose(v[np.isfinite(rv)], rv[np.isfinite(rv)], rtol=0, atol=1e-12)
+    np.testing.assert_array_equal(np.isnan(a), np.isnan(ra))
+    np.testing.assert_allclose(a[~np.isnan(ra)], ra[~np.isnan(ra)], rtol=0, atol=1e-12)
+    assert np.isinf(v).any() and np.isnan(a).any() and np.isfinite(v).sum() > 1000

@@ -58,6 +58,53 @@ def _edge(blk: Any, j: int, i: int, d: int, h: int, w: int) -> int:  # pragma: n
 
 
 @njit(cache=True, nogil=True)
+def _interpolate(field: Any, cx: Any, cy: Any, res: float, out_v: Any,
+                 out_a: Any) -> None:  # pragma: no cover
+    """Bilinear values and descent directions at continuous cell coordinates."""
+    h, w = field.shape
+    vals = np.empty(4)
+    wts = np.empty(4)
+    for n in range(len(cx)):
+        i0 = int(np.floor(cx[n]))
+        j0 = int(np.floor(cy[n]))
+        fx = cx[n] - i0
+        fy = cy[n] - j0
+        wts[0] = (1 - fx) * (1 - fy)
+        wts[1] = fx * (1 - fy)
+        wts[2] = (1 - fx) * fy
+        wts[3] = fx * fy
+        any_fin = False
+        top = -np.inf
+        least = np.inf
+        wsum = 0.0
+        acc = 0.0
+        for k in range(4):
+            ii = i0 + (k & 1)
+            jj = j0 + (k >> 1)
+            v = np.inf
+            if 0 <= ii < w and 0 <= jj < h:
+                v = field[jj, ii]
+            vals[k] = v
+            if np.isfinite(v):
+                any_fin = True
+                wsum += wts[k]
+                acc += v * wts[k]
+                top = max(top, v)
+                least = min(least, v)
+        if not any_fin:
+            out_v[n] = np.inf
+            out_a[n] = np.nan
+            continue
+        out_v[n] = acc / wsum if wsum > 0 else least
+        for k in range(4):
+            if not np.isfinite(vals[k]):
+                vals[k] = top + 2.0 * res
+        gx = (1 - fy) * (vals[1] - vals[0]) + fy * (vals[3] - vals[2])
+        gy = (1 - fx) * (vals[2] - vals[0]) + fx * (vals[3] - vals[1])
+        out_a[n] = np.nan if math.hypot(gx, gy) < 1e-12 else math.atan2(gy, -gx)
+
+
+@njit(cache=True, nogil=True)
 def _repair_wavefront(g: Any, old: Any, new: Any, rows: Any, cols: Any,
                       tol: float) -> int:  # pragma: no cover
     """Bring ``g`` (cells, the wavefront on ``old``) to the wavefront on ``new``, in place.
@@ -287,51 +334,30 @@ class NavigationFunction:
         self.repairs += 1
         return True
 
-    def _corners(self, known: KnownMap, pts: ArrayLike) -> tuple[NDArray[np.float64], ...]:
+    def at(self, known: KnownMap, pts: ArrayLike) -> tuple[NDArray[np.float64],
+                                                             NDArray[np.float64]]:
+        """:meth:`values` and :meth:`descent` at world points, in one pass."""
         field = self.update(known)
-        f = known.frame
-        c = f.to_cell(np.asarray(pts, dtype=np.float64).reshape(-1, 2))
-        h, w = field.shape
-        i0 = np.floor(c[:, 0]).astype(np.int64)
-        j0 = np.floor(c[:, 1]).astype(np.int64)
-        fx = c[:, 0] - i0
-        fy = c[:, 1] - j0
-        vals = np.empty((len(c), 4))
-        for k, (di, dj) in enumerate(((0, 0), (1, 0), (0, 1), (1, 1))):
-            ii, jj = i0 + di, j0 + dj
-            ok = (ii >= 0) & (jj >= 0) & (ii < w) & (jj < h)
-            v = np.full(len(c), np.inf)
-            v[ok] = field[jj[ok], ii[ok]]
-            vals[:, k] = v
-        return vals, fx, fy
+        c = known.frame.to_cell(np.asarray(pts, dtype=np.float64).reshape(-1, 2))
+        v = np.empty(len(c))
+        a = np.empty(len(c))
+        _interpolate(field, np.ascontiguousarray(c[:, 0]), np.ascontiguousarray(c[:, 1]),
+                     float(known.frame.res), v, a)
+        return v, a
 
     def values(self, known: KnownMap, pts: ArrayLike) -> NDArray[np.float64]:
-        """Bilinear value at world points over the finite corners (``inf`` if none)."""
-        vals, fx, fy = self._corners(known, pts)
-        wts = np.stack([(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy], axis=1)
-        fin = np.isfinite(vals)
-        wsum = np.where(fin, wts, 0.0).sum(axis=1)
-        with np.errstate(invalid="ignore", divide="ignore"):
-            v = np.where(fin, vals * wts, 0.0).sum(axis=1) / wsum
-        v[~fin.any(axis=1)] = np.inf
-        # a point on a corner-free cell boundary (weights all on infinite corners)
-        v[(wsum <= 0) & fin.any(axis=1)] = np.where(fin, vals, np.inf).min(axis=1)[
-            (wsum <= 0) & fin.any(axis=1)]
-        return v
+        """Bilinear value at world points over the finite corners (``inf`` if none).
+
+        The weights of infinite corners (obstacles, unreachable cells) are left out
+        and the rest renormalised; a point whose weights all fall on infinite corners
+        (on a boundary between cells) takes its least finite corner.
+        """
+        return self.at(known, pts)[0]
 
     def descent(self, known: KnownMap, pts: ArrayLike) -> NDArray[np.float64]:
-        """World-frame direction (radians) of steepest descent at each point (``nan`` if flat)."""
-        vals, fx, fy = self._corners(known, pts)
-        fin = np.isfinite(vals)
-        any_fin = fin.any(axis=1, keepdims=True)
-        top = np.where(any_fin, np.where(fin, vals, -np.inf).max(axis=1, keepdims=True), 0.0)
-        # infinite corners (obstacles) count as a little above the highest finite one
-        filled = np.where(fin, vals, top + known.frame.res * 2.0)
-        v00, v10, v01, v11 = filled.T
-        gx = (1 - fy) * (v10 - v00) + fy * (v11 - v01)      # along +cell x
-        gy = (1 - fx) * (v01 - v00) + fx * (v11 - v10)      # along +cell y (rows, down)
-        # world frame: x the same, y flipped; descent is minus the gradient
-        ang = np.arctan2(gy, -gx)
-        flat = (np.hypot(gx, gy) < 1e-12) | ~fin.any(axis=1)
-        ang[flat] = np.nan
-        return ang
+        """World-frame direction (radians) of steepest descent at each point (``nan`` if flat).
+
+        Minus the gradient of the bilinear interpolant, infinite corners counted as two
+        cells' cost above the highest finite one.
+        """
+        return self.at(known, pts)[1]

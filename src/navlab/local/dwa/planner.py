@@ -326,10 +326,10 @@ class DWA(Controller):
         ev = evaluate(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"], ox, oy,
                       self.point_radius(obs), p["clearance_cap"], gx, gy, p["goal_tolerance"])
         assert self._nf is not None
-        ends = np.ascontiguousarray(ev[:, 1:3])
-        nf_end = self._nf.values(obs.known, ends)
-        descent = self._nf.descent(obs.known, ends)
-        nf0 = float(self._nf.values(obs.known, [(st.x, st.y)])[0])
+        ends = np.vstack([ev[:, 1:3], [(st.x, st.y)]])
+        nf_all, descent_all = self._nf.at(obs.known, ends)
+        nf_end, descent = nf_all[:-1], descent_all[:-1]
+        nf0 = float(nf_all[-1])
         mvr = np.empty((len(cands), 4))
         mvr[:, :2] = moving_curves(cands, robot.holonomic, st.x, st.y, st.theta, p["horizon"],
                                    mv, p["clearance_cap"], tol, p["moving_growth_time"],
