@@ -127,6 +127,10 @@ def test_the_command_line_lists_every_robot_and_exits_1_unless_all_arrive(capsys
     assert main(["simulate", "swap"]) == 0
     out = capsys.readouterr().out
     assert "2 robots" in out and "robot-2: goal reached" in out
+    assert main(["simulate", "four-robots", "--controller", "dwa"]) == 1
+    out = capsys.readouterr().out
+    stuck = [ln for ln in out.splitlines() if ": stuck after" in ln]
+    assert stuck and all(f"{ln.split(':')[0].strip()} t=" in out for ln in stuck), out
     # a time limit too short for robot-2: the run fails (exit 1)
     path = tmp_path / "slow.yaml"
     path.write_text(ROOM + """

@@ -258,8 +258,13 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
             _echo(f"  success {sm['successes']}/{sm['trials']}, time {sm['time_s_mean']} s "
                   f"(sd {sm['time_s_std']}), length {sm['path_length_m_mean']} m, collisions "
                   f"{sm['collisions_total']}")
-        for line in grouped_events(runs[0].events, _SHOWN):  # each note once
-            _echo(f"  {line}")
+        if runs[0].robots:      # each robot's notable events, under its name
+            for rb, fr in zip(runs[0].robots, runs[0].fleet_runs, strict=True):
+                for line in grouped_events(fr.events, _SHOWN):
+                    _echo(f"  {rb['name']} {line}")
+        else:
+            for line in grouped_events(runs[0].events, _SHOWN):  # each note once
+                _echo(f"  {line}")
         for flag, path in (("picture", plot), ("animation", gif), ("trajectory", trajectory)):
             if path is not None:
                 _echo(f"{flag}: {path}")
