@@ -126,7 +126,7 @@ class Curve:
         r = self.radius
         out = [(x, y, th)]
         for kind, length in self.segments:
-            n = max(int(math.ceil(abs(length) / step)), 1) if length else 0
+            n = max(math.ceil(abs(length) / step), 1) if length else 0
             x0, y0, t0 = x, y, th
             for k in range(1, n + 1):
                 s = length * k / n
@@ -202,5 +202,5 @@ def dubins_length(q0: Sequence[float], q1: Sequence[float], radius: float) -> fl
     >>> round(dubins_length((0, 0, 0), (0, 0, 3.141592653589793), 1.0), 6)   # 7 pi / 3
     7.330383
     """
-    _start, _word_, tpq = _solve(q0, q1, radius)
+    _start, _w, tpq = _solve(q0, q1, radius)
     return float(sum(tpq) * radius)
