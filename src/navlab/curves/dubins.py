@@ -154,11 +154,24 @@ def _check(q: Sequence[float], name: str) -> tuple[float, float, float]:
     return x, y, th
 
 
-def _solve(q0: Sequence[float], q1: Sequence[float],
-           radius: float) -> tuple[tuple[float, float, float], str, tuple[float, float, float]]:
+def _inputs(q0: Sequence[float], q1: Sequence[float], radius: float) -> tuple[
+        tuple[float, float, float], tuple[float, float, float]]:
+    """The two poses as floats, checked with the radius (one line for what is wrong)."""
     if not (isinstance(radius, (int, float)) and math.isfinite(radius) and radius > 0):
         raise InvalidOption(f"radius must be a number > 0, got {radius!r}")
-    a0, a1 = _check(q0, "q0"), _check(q1, "q1")
+    return _check(q0, "q0"), _check(q1, "q1")
+
+
+def _curve(start: tuple[float, float, float], radius: float,
+           pieces: Sequence[tuple[str, float]]) -> Curve:
+    """The :class:`Curve` of scaled pieces (turns in radians, lines in radii)."""
+    segs = tuple((k, float(v * radius) + 0.0) for k, v in pieces)
+    return Curve(start, float(radius), "".join(k for k, _v in pieces), segs)
+
+
+def _solve(q0: Sequence[float], q1: Sequence[float],
+           radius: float) -> tuple[tuple[float, float, float], str, tuple[float, float, float]]:
+    a0, a1 = _inputs(q0, q1, radius)
     dx, dy = a1[0] - a0[0], a1[1] - a0[1]
     d = math.hypot(dx, dy) / radius
     phi = math.atan2(dy, dx) if d > 0 else 0.0
@@ -190,8 +203,7 @@ def dubins(q0: Sequence[float], q1: Sequence[float], radius: float) -> Curve:
     Curve
     """
     start, word, tpq = _solve(q0, q1, radius)
-    segs = tuple((kind, float(v * radius) + 0.0) for kind, v in zip(word, tpq, strict=True))
-    return Curve(start, float(radius), word, segs)
+    return _curve(start, radius, list(zip(word, tpq, strict=True)))
 
 
 def dubins_length(q0: Sequence[float], q1: Sequence[float], radius: float) -> float:

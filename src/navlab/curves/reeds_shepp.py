@@ -25,7 +25,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 
-from navlab.curves.dubins import Curve, _check
+from navlab.curves.dubins import Curve, _curve, _inputs
 
 __all__ = ["reeds_shepp", "reeds_shepp_length"]
 
@@ -195,11 +195,7 @@ def _candidates(x: float, y: float, phi: float) -> list[Pieces]:
 
 def _solve(q0: Sequence[float], q1: Sequence[float],
            radius: float) -> tuple[tuple[float, float, float], Pieces]:
-    from navlab.core.errors import InvalidOption
-
-    if not (isinstance(radius, (int, float)) and math.isfinite(radius) and radius > 0):
-        raise InvalidOption(f"radius must be a number > 0, got {radius!r}")
-    a0, a1 = _check(q0, "q0"), _check(q1, "q1")
+    a0, a1 = _inputs(q0, q1, radius)
     dx, dy = (a1[0] - a0[0]) / radius, (a1[1] - a0[1]) / radius
     c, s = math.cos(a0[2]), math.sin(a0[2])
     x, y, phi = c * dx + s * dy, -s * dx + c * dy, a1[2] - a0[2]
@@ -223,8 +219,7 @@ def reeds_shepp(q0: Sequence[float], q1: Sequence[float], radius: float) -> Curv
         Its ``segments`` have signed lengths (negative: reverse); ``word`` the kinds.
     """
     start, pieces = _solve(q0, q1, radius)
-    segs = tuple((k, float(v * radius) + 0.0) for k, v in pieces)
-    return Curve(start, float(radius), "".join(k for k, _v in pieces), segs)
+    return _curve(start, radius, pieces)
 
 
 def reeds_shepp_length(q0: Sequence[float], q1: Sequence[float], radius: float) -> float:

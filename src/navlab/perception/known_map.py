@@ -186,15 +186,19 @@ class KnownMap:
         """The observed layer's occupancy probability per cell (0.5: never seen)."""
         return 1.0 / (1.0 + np.exp(-self.logodds))
 
+    def _in_map(self, cells: Any) -> tuple[NDArray[np.int64], NDArray[np.bool_]]:
+        """Cells ``(x, y)`` as rows, and which of them are on the map."""
+        c = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+        h, w = self.logodds.shape
+        return c, (c[:, 0] >= 0) & (c[:, 1] >= 0) & (c[:, 0] < w) & (c[:, 1] < h)
+
     def seen_free(self, cells: Any, below: float | None = None) -> NDArray[np.bool_]:
         """Whether each cell ``(x, y)`` (rows; ``-1``: none) has log-odds at most ``below``.
 
         Default ``2 miss``: seen free in at least two scans, and not hit since. Cells off
         the map (or ``-1``) are not.
         """
-        c = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
-        h, w = self.logodds.shape
-        ok = (c[:, 0] >= 0) & (c[:, 1] >= 0) & (c[:, 0] < w) & (c[:, 1] < h)
+        c, ok = self._in_map(cells)
         out = np.zeros(len(c), dtype=bool)
         lim = 2.0 * self.miss if below is None else float(below)
         out[ok] = self.logodds[c[ok, 1], c[ok, 0]] <= lim + 1e-9
@@ -217,10 +221,8 @@ class KnownMap:
         >>> km.seen_free_since([(3, 2)], km.scans).tolist()           # not since the last
         [False]
         """
-        c = np.asarray(cells, dtype=np.int64).reshape(-1, 2)
+        c, ok = self._in_map(cells)
         since = np.broadcast_to(np.asarray(scan_no, dtype=np.int64), (len(c),))
-        h, w = self.missed_at.shape
-        ok = (c[:, 0] >= 0) & (c[:, 1] >= 0) & (c[:, 0] < w) & (c[:, 1] < h)
         out = np.zeros(len(c), dtype=bool)
         out[ok] = self.missed_at[c[ok, 1], c[ok, 0]] > since[ok]
         return out

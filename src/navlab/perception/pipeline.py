@@ -125,7 +125,7 @@ class Perception:
         """Tell the predictor what the map has seen free since each track was born.
 
         Evidence counts only from the scans after a track's birth (or after it was last
-        found standing, :meth:`TrackedPredictor.standing_again`): an obstacle put down
+        found standing, :meth:`TrackedPredictor.restarted`): an obstacle put down
         where the robot had seen free space (a wall drawn in the playground, a box
         dropped) stands on cells seen free *before* it came, and its visible face slides
         as the robot drives past, as a person would; but no beam crosses the cells

@@ -125,7 +125,7 @@ class TracedDisc:
 class RobotDisc(TracedDisc):
     """Another robot, as a robot's world holds it: a disc that moves as that robot drives.
 
-    Its own navigator decides each period; the fleet (:mod:`navlab.sim.fleet`) tells
+    Its own navigator decides each period; the fleet (:class:`~navlab.sim.navigator.Fleet`) tells
     the disc the period's motion (the chord of the arc driven, at most a few
     centimetres off it), so that the other robots' scans and contact tests see it.
 

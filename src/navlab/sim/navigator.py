@@ -74,6 +74,11 @@ _MAX_STUCK = 3            # stuck events (each followed by a re-plan) before giv
 _CROWDED = 1.0            # metres: a predicted mover this near makes no progress waiting
 
 
+def _num(v: float) -> float | None:
+    """A JSON number: rounded to 6 places, ``None`` for an infinity or NaN."""
+    return round(float(v), 6) if math.isfinite(v) else None
+
+
 @dataclass(frozen=True)
 class PlanRecord:
     """One global plan of a run.
@@ -340,10 +345,7 @@ class SimRun:
 
     def to_dict(self) -> dict[str, Any]:
         """The JSON report of the run (see the README for every field)."""
-
-        def num(v: float) -> float | None:
-            return round(float(v), 6) if math.isfinite(v) else None
-
+        num = _num
         final = self.trajectory[-1]
         plan_ms = sum(p.time_ms for p in self.plans)
         return {
@@ -503,7 +505,7 @@ class Navigation:
         self.scan_every = scan_every
         self.progress = progress
         self.rng = np.random.default_rng(int(seed))
-        # a fleet (navlab.sim.fleet) gives each robot its view of one shared world, and
+        # a fleet (Fleet, below) gives each robot its view of one shared world, and
         # steps the people who react once for all the robots
         self.world = world = scen.world() if world is None else world
         self.steps_people = True
@@ -635,8 +637,8 @@ class Navigation:
     def decide(self) -> bool:
         """The period's first half: sense, plan and control; ``True`` once done.
 
-        The command is held for :meth:`move`. A fleet calls this for every robot, then
-        :meth:`motion_now`, steps the people, then :meth:`move`.
+        The command is held for :meth:`move`. A fleet calls this for every robot, steps
+        the people, then calls :meth:`move` for every robot.
         """
         return self._run(self._decide)
 
@@ -1056,10 +1058,7 @@ class Fleet:
 
 def robot_summary(scen: Scenario, run: SimRun) -> dict[str, Any]:
     """One robot's line of a fleet's report (the JSON's ``robots`` entries)."""
-
-    def num(v: float) -> float | None:
-        return round(float(v), 6) if math.isfinite(v) else None
-
+    num = _num
     final = run.trajectory[-1]
     return {"name": scen.robot_name, "controller": run.controller,
             "start": [num(scen.start[0]), num(scen.start[1])],

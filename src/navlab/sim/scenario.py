@@ -84,7 +84,7 @@ robot.max_speed must be a number > 0, got -1``) and the command exits 2.
       #   controller: {}      # name, params (default: the first's)
 
 Each robot sees the others only through its own scan (as moving discs; they do not see
-what it plans), and the people who react see every robot (:mod:`navlab.sim.fleet`).
+what it plans), and the people who react see every robot (:class:`~navlab.sim.navigator.Fleet`).
 
 Every section but ``map``, ``start`` and ``goal`` may be left out (the defaults are
 shown above).
