@@ -10,6 +10,8 @@
 * :mod:`navlab.cspace.potential` is the potential field (Khatib's attractive and
   repulsive potentials, their gradient, descent and the local-minimum test) that the
   ``potential-field`` planner and the ``potential`` controller both use.
+* :func:`heading_slices` is the C-space of any footprint (disc, rectangle, polygon)
+  in ``K`` heading slices, for (x, y, theta) planning.
 * :class:`ValidityChecker` answers "may the robot's centre be here / drive this
   segment?" for every continuous planner (any-angle, sampling, roadmaps).
 
@@ -25,6 +27,7 @@ from navlab.cspace.costmap import (
     INSCRIBED_INFLATED_OBSTACLE,
     LETHAL_OBSTACLE,
 )
+from navlab.cspace.headings import HeadingSlices, heading_slices
 from navlab.cspace.inflate import inflate
 from navlab.cspace.space import CSpace, costmap_2d
 from navlab.cspace.validity import ValidityChecker
@@ -36,9 +39,11 @@ __all__ = [
     "INSCRIBED_INFLATED_OBSTACLE",
     "LETHAL_OBSTACLE",
     "CSpace",
+    "HeadingSlices",
     "ValidityChecker",
     "clearance",
     "clearance_cells",
     "costmap_2d",
+    "heading_slices",
     "inflate",
 ]

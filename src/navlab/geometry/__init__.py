@@ -2,7 +2,8 @@
 
 One mechanism (:mod:`navlab.geometry.raycast`) answers "which cells does this segment
 touch?"; path simplification, smoothing, any-angle and sampling planners and the
-simulated range sensor all use it.
+simulated range sensor all use it. :mod:`navlab.geometry.footprint` holds the robot
+shapes (disc, rectangle, polygon) and their exact test against the grid's squares.
 """
 
 from navlab.geometry.collision import (
@@ -14,9 +15,11 @@ from navlab.geometry.collision import (
     segment_free,
     segments_free,
 )
+from navlab.geometry.footprint import Footprint, poses_collide
 from navlab.geometry.raycast import Traversal, cast_rays, first_blocked, traverse
 
 __all__ = [
+    "Footprint",
     "Traversal",
     "cast_rays",
     "first_blocked",
@@ -24,6 +27,7 @@ __all__ = [
     "path_free",
     "points_free",
     "polyline_box_distance",
+    "poses_collide",
     "sample_polyline",
     "segment_free",
     "segments_free",
