@@ -16,7 +16,7 @@ import numpy as np
 import pytest
 
 from navlab.core.errors import InvalidOption
-from navlab.curves import dubins_length, reeds_shepp, reeds_shepp_length
+from navlab.curves import dubins_length, reeds_shepp, reeds_shepp_length, reeds_shepp_lengths
 from tests.curves.test_dubins import _pairs
 
 
@@ -45,6 +45,14 @@ def test_the_length_is_ompls_on_ten_thousand_pairs():
         worst = max(worst, abs(c.length - want) / max(want, 1e-12))
     assert worst <= 1e-9, worst
     assert families == {"CSC", "CCC", "CCCC", "CCSC", "CCSCC"}, families
+
+
+def test_the_batch_is_the_one_by_one_length():
+    q0, q1, _r = _pairs(500, 3)
+    want = [reeds_shepp(a, b, 2.0).length for a, b in zip(q0, q1, strict=True)]
+    np.testing.assert_allclose(reeds_shepp_lengths(q0, q1, 2.0), want, rtol=1e-12)
+    np.testing.assert_allclose(reeds_shepp_lengths(q0, q1[0], 2.0),
+                               [reeds_shepp_length(a, q1[0], 2.0) for a in q0], rtol=1e-12)
 
 
 def test_the_pieces_end_at_the_goal_and_reverse_where_they_are_negative():

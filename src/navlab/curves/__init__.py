@@ -9,6 +9,7 @@ Poses are ``(x, y, theta)``, theta in radians; lengths in the poses' units.
 """
 
 from navlab.curves.dubins import WORDS, Curve, dubins, dubins_length
-from navlab.curves.reeds_shepp import reeds_shepp, reeds_shepp_length
+from navlab.curves.reeds_shepp import reeds_shepp, reeds_shepp_length, reeds_shepp_lengths
 
-__all__ = ["WORDS", "Curve", "dubins", "dubins_length", "reeds_shepp", "reeds_shepp_length"]
+__all__ = ["WORDS", "Curve", "dubins", "dubins_length", "reeds_shepp", "reeds_shepp_length",
+           "reeds_shepp_lengths"]
