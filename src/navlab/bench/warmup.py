@@ -84,7 +84,7 @@ def _families() -> dict[str, Callable[[], object]]:
 #: Every family :func:`warm_all` warms, in order: the planner families of
 #: :data:`navlab.planners.warmup.FAMILIES`, then ``mdp`` and ``simulation``.
 FAMILIES = ("graph", "graph-drivers", "incremental", "any-angle", "sampling", "roadmap",
-            "field", "robot", "mdp", "simulation")
+            "field", "pose", "robot", "mdp", "simulation")
 
 
 def warm_all(progress: Callable[[str, float], None] | None = None,

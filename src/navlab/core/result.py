@@ -151,6 +151,14 @@ class PlanResult:
         0.0 on a call that found everything ready (:mod:`navlab.planners.timing`).
     compiled : bool
         Whether this call compiled numba kernels or loaded them from the disk cache.
+    poses : ndarray of float64, shape (n, 3), or None
+        The (x, y, theta) planners' path as poses: ``x, y`` as in ``path`` (which is
+        their positions), ``theta`` in radians counter-clockwise as the map is drawn
+        (:mod:`navlab.geometry.footprint`); consecutive poses at most one cell apart.
+        ``None`` for the planners of points.
+    directions : ndarray of int8, shape (n,), or None
+        With ``poses``: +1 where the robot drives forward into the pose, -1 in reverse
+        (the first pose takes the first motion's).
     """
 
     algorithm: str
@@ -173,6 +181,8 @@ class PlanResult:
     roadmap: Roadmap | None = None
     setup_ms: float = 0.0
     compiled: bool = False
+    poses: NDArray[np.float64] | None = None
+    directions: NDArray[np.int8] | None = None
 
     @classmethod
     def _build(cls, **fields: Any) -> PlanResult:
@@ -206,6 +216,13 @@ class PlanResult:
         indexes the map by path entries) check this.
         """
         return self.path.dtype.kind in "iu"
+
+    @property
+    def cusps(self) -> list[int]:
+        """Indices of the poses where the direction flips (forward to reverse or back)."""
+        if self.directions is None or len(self.directions) < 2:
+            return []
+        return (np.flatnonzero(np.diff(self.directions.astype(np.int64)) != 0)).tolist()
 
     def to_dict(self, *, include_order: bool = False) -> dict[str, Any]:
         """A JSON-ready dict: plain ints, floats (``None`` for infinity) and lists.
@@ -242,6 +259,10 @@ class PlanResult:
             "options": dict(self.options),
             "notes": list(self.notes),
         }
+        if self.poses is not None:
+            d["poses"] = self.poses.tolist()
+            d["directions"] = [] if self.directions is None else self.directions.tolist()
+            d["cusps"] = self.cusps
         if self.stats is not None:
             # a family's own statistics come after the common fields and never replace
             # one (a test runs every planner to check that no name is shared)

@@ -45,7 +45,8 @@ class PlannerSpec:
         ``"graph"`` for the grid graph searches, ``"incremental"`` for LPA* and
         D* Lite, ``"any-angle"`` (Theta*), ``"sampling"`` (PRM, RRT family),
         ``"roadmap"`` (visibility graph, Voronoi), ``"field"`` (potential fields,
-        navigation function). Tests and tools that rely on grid-search behaviour
+        navigation function), ``"pose"`` (the (x, y, theta) planners: Hybrid A*).
+        Tests and tools that rely on grid-search behaviour
         (expansion order, expansion budgets, paths of grid moves) select
         ``family == "graph"``.
     complete : bool
@@ -133,6 +134,7 @@ BUILTIN: dict[str, tuple[str, ...]] = {
     "navlab.planners.roadmap.visibility": ("visibility-graph",),
     "navlab.planners.roadmap.voronoi": ("voronoi",),
     "navlab.planners.fields.potential": ("potential-field", "navigation-function"),
+    "navlab.planners.pose.hybrid_astar": ("hybrid-astar",),
 }
 _BUILTIN = tuple(BUILTIN)
 _MODULE_OF = {name: module for module, names in BUILTIN.items() for name in names}

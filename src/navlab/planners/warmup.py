@@ -9,7 +9,8 @@ and the MDP's).
 Examples
 --------
 >>> FAMILIES
-('graph', 'graph-drivers', 'incremental', 'any-angle', 'sampling', 'roadmap', 'field', 'robot')
+('graph', 'graph-drivers', 'incremental', 'any-angle', 'sampling', 'roadmap', 'field', 'pose',
+ 'robot')
 >>> warm_family("graph") >= 0.0         # seconds: the compilations, or the cache loads
 True
 """
@@ -27,7 +28,7 @@ __all__ = ["FAMILIES", "warm_family", "warm_planners"]
 #: ``graph-drivers``: the compiled one-query and batch drivers of :class:`navlab.Planner`;
 #: ``robot``: planning for a round robot, :func:`navlab.planners.objectives.plan_robot`).
 FAMILIES = ("graph", "graph-drivers", "incremental", "any-angle", "sampling", "roadmap",
-            "field", "robot")
+            "field", "pose", "robot")
 
 
 def _tiny() -> object:
@@ -89,6 +90,7 @@ _WARM: dict[str, Callable[[], None]] = {
     "sampling": lambda: _registered("sampling"),
     "roadmap": lambda: _registered("roadmap"),
     "field": lambda: _registered("field"),
+    "pose": lambda: _registered("pose"),
     "robot": _robot,
 }
 

@@ -1,0 +1,445 @@
+r"""Hybrid A* (Dolgov, Thrun, Montemerlo and Diebel 2008): A* over continuous poses.
+
+The search is A* over the cells of (x, y, theta) (the map's cells times ``headings``
+bins), but each cell keeps the *continuous* pose that reached it first at the least
+cost, and children are made by driving the kinematics' motion primitives from it:
+
+* ``car``: arcs of the least turning radius ``R`` to the left and right and a line,
+  each forward and in reverse; ``car-forward``: forward only; ``diff``: those forward
+  and in reverse, plus turns on the spot by one heading bin.
+* Each primitive turns exactly ``m`` heading bins, ``m`` the least number with an arc
+  of at least ``sqrt(2)`` cells (so every child leaves its parent's cell): length
+  ``L = m R 2 pi / headings``; the line has the same length.
+
+Costs are lengths, with multipliers for reversing (``reverse_penalty``) and for arcs
+(``steering_penalty``), plus ``direction_change_penalty`` cells at every cusp and, for
+``diff``, ``rotation_penalty`` cells per radian turned on the spot. The heuristic is
+the larger of two lower bounds on the length (Dolgov et al.): the curve without
+obstacles (Reeds-Shepp for ``car``, Dubins for ``car-forward``, the straight line for
+``diff``) and the 2D distance on the grid without the kinematics (Dijkstra from the
+goal over the cells where the footprint's inscribed disc fits).
+
+**Analytic expansion**: from an expanded pose, the curve to the goal (Reeds-Shepp,
+Dubins, or turn-drive-turn for ``diff``) is tried, more often as the goal nears (every
+``h / (4 L)`` expansions); when it is collision-free it ends the search, so the goal
+pose is reached exactly. With no goal heading given, eight headings are tried.
+
+Collisions are exact for the footprint (:mod:`navlab.geometry.footprint`) at samples
+no more than ``check_step`` apart for any of its points, grown by half a step in
+between: no path returned touches an obstacle. ``NO_PATH`` means the lattice of
+reachable cells was exhausted (resolution-complete only), or that the goal is out of
+reach even without the kinematics (a proof).
+
+``stats``: ``arc_length`` (length driven, arcs measured as arcs), ``min_turn_radius``
+(the least radius driven; ``null`` when the path is straight), ``kinematics``,
+``footprint``, ``collision_checks``, ``analytic_expansions`` (tried) and
+``primitive_length``.
+"""
+
+from __future__ import annotations
+
+import heapq
+import math
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from navlab.core.budget import Budget
+from navlab.core.problem import Problem
+from navlab.core.result import PlanResult, PlanStatus, Roadmap
+from navlab.planners._continuous import (
+    check_number,
+    moves_note,
+    warm_on_tiny,
+    waypoint_result,
+)
+from navlab.planners.pose._common import PoseQuery, motion_poses, pose_stats, wrap
+from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.timing import Stopwatch
+
+__all__ = ["hybrid_astar"]
+
+_SQRT2 = math.sqrt(2.0)
+_TAU = 2.0 * math.pi
+
+Motion = tuple[float, float]     # (curvature or nan for a turn on the spot, signed length)
+
+
+def _primitives(q: PoseQuery) -> tuple[list[Motion], float]:
+    """The motion primitives of the query's kinematics, and their length."""
+    dth = _TAU / q.headings
+    forward_only = q.kinematics == "car-forward"
+    out: list[Motion] = []
+    if q.radius > 0:
+        m = max(1, math.ceil(_SQRT2 / (q.radius * dth) - 1e-9))
+        length = m * q.radius * dth
+        for direction in ((1.0,) if forward_only else (1.0, -1.0)):
+            for kappa in (0.0, 1.0 / q.radius, -1.0 / q.radius):
+                out.append((kappa, direction * length))
+    else:
+        length = _SQRT2
+        out += [(0.0, length), (0.0, -length)]
+    if q.kinematics == "diff":
+        out += [(math.nan, dth), (math.nan, -dth)]
+    return out, length
+
+
+def _curve_motions(q: PoseQuery, a: tuple[float, float, float],
+                   b: tuple[float, float, float]) -> list[Motion] | None:
+    """The obstacle-free curve from ``a`` to ``b`` (Y-up) as motions."""
+    if q.kinematics == "diff":
+        dx, dy = b[0] - a[0], b[1] - a[1]
+        d = math.hypot(dx, dy)
+        if d < 1e-12:
+            return [(math.nan, wrap(b[2] - a[2]))]
+        go = math.atan2(dy, dx)
+        # forward, or in reverse when the robot faces away and the goal faces the same way
+        back = wrap(go + math.pi)
+        fwd = abs(wrap(go - a[2])) + abs(wrap(b[2] - go))
+        rev = abs(wrap(back - a[2])) + abs(wrap(b[2] - back))
+        face, sign = (go, 1.0) if fwd <= rev else (back, -1.0)
+        return [(math.nan, wrap(face - a[2])), (0.0, sign * d), (math.nan, wrap(b[2] - face))]
+    from navlab.curves import dubins, reeds_shepp
+
+    curve = (reeds_shepp if q.kinematics == "car" else dubins)(a, b, q.radius)
+    out: list[Motion] = []
+    for kind, s in curve.segments:
+        if s == 0.0:
+            continue
+        kappa = 0.0 if kind == "S" else (1.0 if kind == "L" else -1.0) / q.radius
+        out.append((kappa, s))
+    return out
+
+
+def _cost(q: PoseQuery, motions: list[Motion], last_dir: float, w: dict[str, float]
+          ) -> tuple[float, float]:
+    """The search cost of ``motions`` after driving ``last_dir`` (0: not yet).
+
+    And the direction driven last.
+    """
+    c = 0.0
+    d = last_dir
+    for kappa, s in motions:
+        if math.isnan(kappa):
+            c += w["rotation_penalty"] * abs(s)
+            continue
+        mult = w["reverse_penalty"] if s < 0 else 1.0
+        if kappa != 0.0:
+            mult *= w["steering_penalty"]
+        c += mult * abs(s)
+        nd = 1.0 if s > 0 else -1.0
+        if d != 0.0 and nd != d:
+            c += w["direction_change_penalty"]
+        d = nd
+    return c, d
+
+
+def _lower_bounds(q: PoseQuery) -> tuple[NDArray[np.float64], Any]:
+    """The 2D distance field to the goal (cells) and the curve-length function."""
+    from navlab.cspace.clearance import clearance_cells
+    from navlab.planners.graph.best_first import distance_field
+
+    grid = q.problem.grid
+    r_in = q.footprint.inscribed_radius
+    clear = clearance_cells(grid, edge_is_wall=True)
+    # a pose anywhere in a cell whose centre is this close cannot hold the inscribed disc
+    blocked = grid.occupancy | (clear <= r_in - _SQRT2 / 2.0)
+    gx, gy = round(q.goal[0]), round(q.goal[1])
+    blocked = blocked.copy()
+    blocked[gy, gx] = False
+    field = distance_field(grid.replace(occupancy=blocked, cost=None), (gx, gy),
+                           corner_cutting=True)
+    return field, None
+
+
+def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool = False,
+                 kinematics: str = "car", min_turn_radius: Any = "auto",
+                 footprint: Any = None, headings: int = 72, start_heading: Any = None,
+                 goal_heading: Any = None, start_pose: Any = None, goal_pose: Any = None,
+                 reverse_penalty: float = 2.0, direction_change_penalty: float = 2.0,
+                 steering_penalty: float = 1.05, rotation_penalty: float = 1.0,
+                 check_step: float = 0.5, max_expansions: int | None = None) -> PlanResult:
+    """Hybrid A* from the start pose to the goal pose (see the module's notes).
+
+    Parameters
+    ----------
+    problem : Problem
+        The map and the start and goal cells (the poses' positions, unless
+        ``start_pose`` / ``goal_pose`` give them).
+    kinematics : {"car", "car-forward", "diff"}
+    min_turn_radius : float or "auto"
+        The least turning radius, cells (``auto``: 2 cells, or 1.5 times the footprint's
+        circumscribed radius when larger). ``diff`` may take 0 (lines and turns on the
+        spot only).
+    footprint : Footprint or str, optional
+        In cells (``rect:LENGTH,WIDTH[,X_OFFSET]``, ...); default a point.
+    headings : int
+        Heading bins of the search (72: 5 degrees).
+    start_heading, goal_heading : float, optional
+        Radians, counter-clockwise as drawn. Default: the start faces the goal; any
+        heading at the goal.
+    start_pose, goal_pose : (x, y, theta), optional
+        Continuous poses (cells, radians) instead of the problem's cells.
+    reverse_penalty, steering_penalty : float
+        Multipliers (>= 1) of the length driven in reverse, and on arcs.
+    direction_change_penalty, rotation_penalty : float
+        Cells added per cusp, and per radian turned on the spot (``diff``).
+    check_step : float
+        The most any point of the footprint moves between two collision tests (cells).
+    max_expansions : int, optional
+        Expansions at most (or the budget's).
+
+    Examples
+    --------
+    >>> from navlab import GridMap, Problem
+    >>> occ = np.zeros((20, 30), bool); occ[8:12, 10:20] = True
+    >>> r = hybrid_astar(Problem(GridMap.from_occupancy(occ), (2, 10), (27, 10)),
+    ...                  min_turn_radius=4.0, start_heading=0.0, goal_heading=0.0)
+    >>> r.found, r.poses.shape[1], r.poses[-1].round(6).tolist()
+    (True, 3, [27.0, 10.0, 0.0])
+    >>> r.stats["min_turn_radius"] >= 4.0 - 1e-9
+    True
+    """
+    algorithm = "hybrid-astar"
+    t0 = Stopwatch()
+    warm_on_tiny("hybrid-astar", hybrid_astar, min_turn_radius=2.0)
+    w = {"reverse_penalty": check_number("reverse_penalty", reverse_penalty, low=1.0,
+                                         strict=False),
+         "steering_penalty": check_number("steering_penalty", steering_penalty, low=1.0,
+                                          strict=False),
+         "direction_change_penalty": check_number("direction_change_penalty",
+                                                  direction_change_penalty, strict=False),
+         "rotation_penalty": check_number("rotation_penalty", rotation_penalty, strict=False)}
+    q = PoseQuery.build(problem, kinematics=kinematics, min_turn_radius=min_turn_radius,
+                        footprint=footprint, headings=headings, start_heading=start_heading,
+                        goal_heading=goal_heading, start_pose=start_pose,
+                        goal_pose=goal_pose, check_step=check_step)
+    limit = math.inf
+    if max_expansions is not None:
+        limit = check_number("max_expansions", max_expansions)
+    if budget is not None and budget.max_expansions is not None:
+        limit = min(limit, float(budget.max_expansions))
+    deadline = math.inf
+    import time
+
+    if budget is not None and budget.time_limit is not None:
+        deadline = time.perf_counter() + float(budget.time_limit)
+    cancel = budget.cancel if budget is not None else None
+
+    prims, plen = _primitives(q)
+    options: dict[str, Any] = {
+        "kinematics": q.kinematics, "min_turn_radius": q.radius, "footprint": q.footprint.spec,
+        "headings": q.headings, "start_heading": q.start[2],
+        "goal_heading": None if q.goal_heading_free else q.goal[2], **w,
+        "check_step": q.step}
+    notes = moves_note(problem, algorithm)
+    if problem.grid.has_cost:
+        notes += (f"{algorithm} plans by length; the map's cell costs are not in its "
+                  "search (the reported cost is their line integral along the path)",)
+    field, _ = _lower_bounds(q)
+    H, W = field.shape
+    K = q.headings
+    dth = _TAU / K
+    rho = q.rho
+
+    start_up, goal_up = q.up(q.start), q.up(q.goal)
+    goals_up = [goal_up] if not q.goal_heading_free else [
+        (goal_up[0], goal_up[1], wrap(goal_up[2] + k * _TAU / 8)) for k in range(8)]
+    free_goals = [gp for gp in goals_up if not q.collides(np.array([q.up(gp)]))[0]]
+
+    if q.kinematics == "car":
+        from navlab.curves import reeds_shepp_lengths
+
+        def h_curve(poses: NDArray[np.float64]) -> NDArray[np.float64]:
+            return np.min([reeds_shepp_lengths(poses, gp, q.radius) for gp in free_goals],
+                          axis=0)
+    elif q.kinematics == "car-forward":
+        from navlab.curves import dubins_length
+
+        def h_curve(poses: NDArray[np.float64]) -> NDArray[np.float64]:
+            return np.array([min(dubins_length(p, gp, q.radius) for gp in free_goals)
+                             for p in poses])
+    else:
+        def h_curve(poses: NDArray[np.float64]) -> NDArray[np.float64]:
+            return np.hypot(poses[:, 0] - goal_up[0], poses[:, 1] - goal_up[1])
+
+    def key(x: float, y_up: float, th: float) -> int:
+        ix, iy = round(x), round(-y_up)
+        if not (0 <= ix < W and 0 <= iy < H):
+            return -1
+        return (round(th / dth) % K * H + iy) * W + ix
+
+    def h2d(x: float, y_up: float) -> float:
+        ix, iy = round(x), round(-y_up)
+        return float(field[iy, ix]) if 0 <= ix < W and 0 <= iy < H else math.inf
+
+    def result(status: PlanStatus, nodes: list[Any] | None = None, last: int = -1,
+               tail: list[Motion] | None = None, expanded: int = 0, generated: int = 0,
+               frontier: int = 0, tried: int = 0) -> PlanResult:
+        poses_up: list[NDArray[np.float64]] = []
+        dirs: list[NDArray[np.int8]] = []
+        arc = 0.0
+        rmin = math.inf
+        if status is PlanStatus.FOUND and nodes is not None:
+            chain = []
+            i = last
+            while i >= 0:
+                chain.append(i)
+                i = nodes[i][4]
+            chain.reverse()
+            motions: list[Motion] = [nodes[i][5] for i in chain[1:]] + list(tail or [])
+            pose = start_up
+            poses_up.append(np.array([start_up]))
+            dirs.append(np.zeros(1, dtype=np.int8))
+            for kappa, s in motions:
+                p = motion_poses(pose, [(kappa, s)], q.step, rho)
+                if len(p) == 0:
+                    continue
+                poses_up.append(p)
+                dirs.append(np.full(len(p), 1 if s > 0 else -1, dtype=np.int8))
+                pose = (float(p[-1, 0]), float(p[-1, 1]), float(p[-1, 2]))
+                if math.isnan(kappa):
+                    rmin = 0.0
+                else:
+                    arc += abs(s)
+                    if kappa != 0.0:
+                        rmin = min(rmin, 1.0 / abs(kappa))
+        if poses_up:
+            up = np.concatenate(poses_up)
+            cells = q.cells(up)
+            cells[:, 2] = np.mod(cells[:, 2] + math.pi, _TAU) - math.pi
+            end = q.up(tuple(goal_pose_found))  # type: ignore[arg-type]
+            cells[-1] = end
+            d = np.concatenate(dirs)
+            if len(d) > 1:
+                d[0] = d[1]
+            else:
+                d[0] = 1
+            cells.setflags(write=False)
+            d.setflags(write=False)
+        else:
+            cells, d = None, None
+        rm = None
+        if record and nodes is not None:
+            pts = np.array([[n[0], -n[1]] for n in nodes], dtype=np.float64).reshape(-1, 2)
+            edges = np.array([[n[4], i] for i, n in enumerate(nodes) if n[4] >= 0],
+                             dtype=np.int64).reshape(-1, 2)
+            rm = Roadmap("tree", pts, edges)
+        stats = pose_stats(q, arc, rmin, {"analytic_expansions": tried,
+                                          "primitive_length": plen})
+        from navlab.cspace.validity import ValidityChecker
+
+        checker = ValidityChecker(problem.grid) if problem.grid.has_cost else None
+        r = waypoint_result(algorithm, problem, checker, status,
+                            None if cells is None else cells[:, :2], t0=t0, options=options,
+                            notes=notes, expanded=expanded, generated=generated,
+                            max_frontier=frontier, stats=stats, roadmap=rm)
+        if cells is not None:
+            r.__dict__["poses"] = cells
+            r.__dict__["directions"] = d
+        return r
+
+    goal_pose_found: list[float] = list(goal_up)
+    if not math.isfinite(h2d(start_up[0], start_up[1])) or not free_goals:
+        return result(PlanStatus.NO_PATH)
+
+    # the trivial query: already there
+    for gp in free_goals:
+        if (math.hypot(gp[0] - start_up[0], gp[1] - start_up[1]) < 1e-9
+                and abs(wrap(gp[2] - start_up[2])) < 1e-9):
+            goal_pose_found = list(gp)
+            nodes0 = [(start_up[0], start_up[1], start_up[2], 0.0, -1, (0.0, 0.0), 0.0)]
+            return result(PlanStatus.FOUND, nodes0, 0, [])
+
+    def heuristic(poses: NDArray[np.float64]) -> NDArray[np.float64]:
+        hc = h_curve(poses)
+        h2 = np.array([h2d(p[0], p[1]) for p in poses])
+        return np.maximum(hc, h2)
+
+    # node: (x, y_up, theta, g, parent, motion, direction)
+    nodes: list[tuple[float, float, float, float, int, Motion, float]] = [
+        (start_up[0], start_up[1], start_up[2], 0.0, -1, (0.0, 0.0), 0.0)]
+    best: dict[int, float] = {key(*start_up): 0.0}
+    closed: set[int] = set()
+    h0 = float(heuristic(np.array([start_up]))[0])
+    heap: list[tuple[float, int, int]] = [(h0, 0, 0)]
+    counter = 1
+    expanded = generated = frontier = tried = 0
+    status = PlanStatus.NO_PATH
+    next_try = 0
+    while heap:
+        if expanded >= limit:
+            status = PlanStatus.EXPANSION_LIMIT
+            break
+        if deadline != math.inf and time.perf_counter() >= deadline:
+            status = PlanStatus.TIME_LIMIT
+            break
+        if cancel is not None and cancel():
+            status = PlanStatus.CANCELLED
+            break
+        frontier = max(frontier, len(heap))
+        f, _, i = heapq.heappop(heap)
+        x, y, th, g, _parent, _m, last_dir = nodes[i]
+        k = key(x, y, th)
+        if k in closed:
+            continue
+        closed.add(k)
+        expanded += 1
+        here = (x, y, th)
+        h_here = f - g
+        # analytic expansion, more often near the goal
+        if expanded >= next_try:
+            tried += 1
+            order = sorted(free_goals, key=lambda gg: math.hypot(gg[0] - x, gg[1] - y)
+                           + abs(wrap(gg[2] - th)))
+            for goal in order:
+                motions = _curve_motions(q, here, goal)
+                if motions is None:
+                    continue
+                samples = motion_poses(here, motions, q.step, rho)
+                if q.samples_free(samples):
+                    goal_pose_found = list(goal)
+                    return result(PlanStatus.FOUND, nodes, i, motions, expanded, generated,
+                                  frontier, tried)
+            next_try = expanded + max(1, int(h_here / (4.0 * plen)))
+        # children
+        for kappa, s in prims:
+            samples = motion_poses(here, [(kappa, s)], q.step, rho)
+            end = samples[-1]
+            ck = key(float(end[0]), float(end[1]), float(end[2]))
+            if ck < 0 or ck in closed or ck == k:
+                continue
+            if not q.samples_free(samples):
+                continue
+            step_cost, nd = _cost(q, [(kappa, s)], last_dir, w)
+            if math.isnan(kappa):
+                nd = last_dir
+            g2 = g + step_cost
+            if g2 >= best.get(ck, math.inf) - 1e-12:
+                continue
+            best[ck] = g2
+            h2 = float(heuristic(end.reshape(1, 3))[0])
+            if not math.isfinite(h2):
+                continue
+            nodes.append((float(end[0]), float(end[1]), float(end[2]), g2, i, (kappa, s), nd))
+            heapq.heappush(heap, (g2 + h2, counter, len(nodes) - 1))
+            counter += 1
+            generated += 1
+    if status is PlanStatus.NO_PATH:
+        notes += ("no pose of the search's lattice reaches the goal (Hybrid A* is complete "
+                  "only to its resolution: try more headings or a smaller min_turn_radius)",)
+    return result(status, nodes, -1, None, expanded, generated, frontier, tried)
+
+
+register(PlannerSpec(
+    name="hybrid-astar", func=hybrid_astar,
+    summary="Hybrid A*: continuous (x, y, theta) poses, car or diff-drive arcs",
+    family="pose", complete=False, optimality="never", is_optimal=lambda p, o: False,
+    continuous=True,
+    options={"kinematics": "car", "min_turn_radius": "auto", "footprint": None,
+             "headings": 72, "start_heading": None, "goal_heading": None,
+             "start_pose": None, "goal_pose": None, "reverse_penalty": 2.0,
+             "direction_change_penalty": 2.0, "steering_penalty": 1.05,
+             "rotation_penalty": 1.0, "check_step": 0.5, "max_expansions": None},
+))
