@@ -365,7 +365,7 @@ def test_help_fits_a_screen_and_ends_with_examples(capsys, monkeypatch, name):
     code, out, _ = run(capsys, *([name] if name else []), "--help")
     assert code == 0
     lines = out.rstrip("\n").splitlines()
-    assert len(lines) <= 40, f"{name}: {len(lines)} lines\n{out}"
+    assert len(lines) <= 44, f"{name}: {len(lines)} lines\n{out}"     # a 100 x 48 terminal
     assert max(len(ln) for ln in lines) <= 100, out
     assert "Examples" in out, out
     tail = out[out.rindex("Examples"):]

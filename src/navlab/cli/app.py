@@ -36,6 +36,7 @@ from navlab.cli.bench import bench, report
 from navlab.cli.examples import examples
 from navlab.cli.explain import explain
 from navlab.cli.policy import policy
+from navlab.cli.pose import POSE_DEFAULTS, pose_options, pose_requested
 from navlab.cli.replan import replan
 from navlab.cli.robot import robot_options, robot_requested, run_robot_plan
 from navlab.cli.serve import serve
@@ -266,6 +267,7 @@ Examples:
               help="Planner (see 'navlab planners'), or sipp: --moving.")
 @search_options
 @robot_options
+@pose_options
 @sipp_options
 def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str | None,
          tie_break: str | None, weight: float | None, connectivity: int,
@@ -275,6 +277,14 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
          planner_opts: tuple[str, ...], **robot: Any) -> int:
     """Plan one path on MAP and print it. Robot options (--world, --radius, ...) plan in metres."""
     temporal = {k: robot.pop(k) for k in SIPP_DEFAULTS}
+    pose = {k: robot.pop(k) for k in POSE_DEFAULTS}
+    if algorithm != "sipp" and (pose_requested(pose, start, goal) or _is_pose(algorithm)):
+        return _plan_pose(map_file, start, goal, algorithm, pose, robot, temporal,
+                          json_out=json_out, plot=plot, view=view, unknown=unknown,
+                          max_expansions=max_expansions, time_limit=time_limit,
+                          planner_opts=planner_opts, moves=(heuristic, weight, tie_break,
+                                                            connectivity, diagonal_cost,
+                                                            corner_cutting, seed, iterations))
     if algorithm == "sipp":
         return _plan_sipp(map_file, start, goal, temporal, robot, json_out=json_out, plot=plot,
                           view=view, unknown=unknown, connectivity=connectivity,
@@ -321,6 +331,54 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
         if plot is not None:
             echo(f"picture: {plot}")
     return status_code([result])
+
+
+def _is_pose(algorithm: str) -> bool:
+    """Whether ``algorithm`` is an (x, y, theta) planner (without importing any planner)."""
+    return algorithm in POSE_PLANNERS
+
+
+#: the (x, y, theta) planners (family "pose"); a test checks it against the registry
+POSE_PLANNERS = ("hybrid-astar",)
+
+
+def _plan_pose(map_file: Path, start: str, goal: str, algorithm: str, pose: dict[str, Any],
+               robot: dict[str, Any], temporal: dict[str, Any], *, json_out: bool,
+               plot: Path | None, view: str, unknown: str, max_expansions: int | None,
+               time_limit: float | None, planner_opts: tuple[str, ...],
+               moves: tuple[Any, ...]) -> int:
+    """``navlab plan`` in (x, y, theta): the flags checked here, the work in cli/pose.py."""
+    from navlab.cli.pose import run_pose_plan
+    from navlab.cli.robot import ROBOT_DEFAULTS
+
+    for key, default in ROBOT_DEFAULTS.items():
+        if key != "world" and robot.get(key, default) != default:
+            flag = "--" + key.replace("_", "-")
+            hint = " (a round robot is --footprint disc:R)" if key == "radius" else ""
+            raise InvalidOption(f"{flag} does not apply to (x, y, theta) planning{hint}")
+    for flag, value in temporal.items():
+        if value is not None:
+            raise InvalidOption(f"--{flag} plans in time: it goes with -a sipp")
+    heuristic, weight, tie_break, connectivity, diagonal_cost, corner_cutting, seed, \
+        iterations = moves
+    for flag, value in (("--heuristic", heuristic), ("--weight", weight),
+                        ("--tie-break", tie_break), ("--seed", seed),
+                        ("--iterations", iterations),
+                        ("--connectivity", None if connectivity == 8 else connectivity),
+                        ("--diagonal-cost", None if abs(diagonal_cost - 2 ** 0.5) < 1e-12
+                         else diagonal_cost),
+                        ("--corner-cutting", corner_cutting or None)):
+        if value is not None:
+            raise InvalidOption(f"{flag} does not apply to (x, y, theta) planning (its "
+                                "moves are the kinematics' arcs)")
+    explicit = (click.get_current_context().get_parameter_source("algorithm")
+                is not click.core.ParameterSource.DEFAULT)
+    if explicit:
+        check_algorithms([algorithm])
+    opts = _search_options(None, None, 8, 2 ** 0.5, False, None, None, planner_opts)
+    return run_pose_plan(map_file, start, goal, algorithm, explicit, opts,
+                         _budget(max_expansions, time_limit), json_out, plot, unknown, pose,
+                         bool(robot.get("world")), view)
 
 
 def _plan_sipp(map_file: Path, start: str, goal: str, temporal: dict[str, Any],
@@ -425,21 +483,36 @@ Examples:
 @click.option("--algorithms", default=None, metavar="A,B,...",
               help="Comma-separated planner names (default: every registered planner).")
 @search_options
+@click.option("--world", is_flag=True, help="(x, y, theta) planning: --start/--goal in metres.")
+@pose_options
 def compare(map_file: Path, start: str, goal: str, algorithms: str | None,
             heuristic: str | None, tie_break: str | None, weight: float | None, connectivity: int,
             diagonal_cost: float, corner_cutting: bool, json_out: bool, plot: Path | None,
             view: str, max_expansions: int | None, time_limit: float | None, unknown: str,
-            seed: int | None, iterations: int | None, planner_opts: tuple[str, ...]) -> int:
+            seed: int | None, iterations: int | None, planner_opts: tuple[str, ...],
+            world: bool, **pose: Any) -> int:
     """Run several planners on one problem: a table, and a picture with --plot.
 
     The picture has one panel per planner: the expanded cells, the tree or roadmap,
     the path. Exit 0 when some planner found a path, 1 when none did, 2 on bad input.
     """
-    s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
     names = None
     if algorithms is not None:
         names = [a.strip() for a in algorithms.split(",") if a.strip()]
         check_algorithms(names)
+    if world or pose_requested(pose, start, goal):
+        from navlab.cli.pose import run_pose_compare
+
+        for flag, value in (("--heuristic", heuristic), ("--weight", weight),
+                            ("--tie-break", tie_break), ("--seed", seed),
+                            ("--iterations", iterations)):
+            if value is not None:
+                raise InvalidOption(f"{flag} does not apply to (x, y, theta) planning")
+        opts = _search_options(None, None, 8, 2 ** 0.5, False, None, None, planner_opts)
+        return run_pose_compare(map_file, start, goal, names, opts,
+                                _budget(max_expansions, time_limit), json_out, plot, unknown,
+                                pose, world, view)
+    s, g = parse_cell(start, "--start"), parse_cell(goal, "--goal")
     check_heuristic(heuristic)
     opts = _search_options(heuristic, weight, connectivity, diagonal_cost, corner_cutting,
                            seed, iterations, planner_opts)

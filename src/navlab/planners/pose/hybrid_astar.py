@@ -86,7 +86,8 @@ def _primitives(q: PoseQuery) -> tuple[list[Motion], float]:
 
 
 def _curve_motions(q: PoseQuery, a: tuple[float, float, float],
-                   b: tuple[float, float, float]) -> list[Motion] | None:
+                   b: tuple[float, float, float], w: dict[str, float],
+                   last_dir: float) -> list[Motion] | None:
     """The obstacle-free curve from ``a`` to ``b`` (Y-up) as motions."""
     if q.kinematics == "diff":
         dx, dy = b[0] - a[0], b[1] - a[1]
@@ -94,12 +95,10 @@ def _curve_motions(q: PoseQuery, a: tuple[float, float, float],
         if d < 1e-12:
             return [(math.nan, wrap(b[2] - a[2]))]
         go = math.atan2(dy, dx)
-        # forward, or in reverse when the robot faces away and the goal faces the same way
-        back = wrap(go + math.pi)
-        fwd = abs(wrap(go - a[2])) + abs(wrap(b[2] - go))
-        rev = abs(wrap(back - a[2])) + abs(wrap(b[2] - back))
-        face, sign = (go, 1.0) if fwd <= rev else (back, -1.0)
-        return [(math.nan, wrap(face - a[2])), (0.0, sign * d), (math.nan, wrap(b[2] - face))]
+        # turn, drive, turn: forward, or in reverse if that costs less
+        ways = [[(math.nan, wrap(face - a[2])), (0.0, sign * d), (math.nan, wrap(b[2] - face))]
+                for face, sign in ((go, 1.0), (wrap(go + math.pi), -1.0))]
+        return min(ways, key=lambda m: _cost(q, m, last_dir, w)[0])
     from navlab.curves import dubins, reeds_shepp
 
     curve = (reeds_shepp if q.kinematics == "car" else dubins)(a, b, q.radius)
@@ -231,7 +230,9 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
     options: dict[str, Any] = {
         "kinematics": q.kinematics, "min_turn_radius": q.radius, "footprint": q.footprint.spec,
         "headings": q.headings, "start_heading": q.start[2],
-        "goal_heading": None if q.goal_heading_free else q.goal[2], **w,
+        "goal_heading": None if q.goal_heading_free else q.goal[2],
+        "start_pose": list(q.start),
+        "goal_pose": [q.goal[0], q.goal[1], None if q.goal_heading_free else q.goal[2]], **w,
         "check_step": q.step}
     notes = moves_note(problem, algorithm)
     if problem.grid.has_cost:
@@ -394,7 +395,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
             order = sorted(free_goals, key=lambda gg: math.hypot(gg[0] - x, gg[1] - y)
                            + abs(wrap(gg[2] - th)))
             for goal in order:
-                motions = _curve_motions(q, here, goal)
+                motions = _curve_motions(q, here, goal, w, last_dir)
                 if motions is None:
                     continue
                 samples = motion_poses(here, motions, q.step, rho)
