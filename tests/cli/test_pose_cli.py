@@ -131,3 +131,41 @@ def test_bad_poses(capsys):
     code, _, err = run(capsys, "plan", data_path("arena.map"), "--world", "-s", "1,2,0",
                        "-g", "3,4,0")
     assert code == 2 and "has no resolution" in one_line_error(err)
+
+
+def test_trajectory_csv_in_time_under_the_limits(capsys, tmp_path):
+    csv = tmp_path / "out" / "t.csv"
+    code, out, _ = run(capsys, "plan", ARENA, "-s", "2,6,0", "-g", "36,40,90",
+                       "--min-turn-radius", "3", "--footprint", "rect:3,1.5,1",
+                       "--trajectory", csv, "--max-speed", "0.4", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["duration_s"] > 0
+    assert csv.read_text().splitlines()[0] == "t,x,y,theta,v,omega"
+    t, x, y, th, v, w = np.loadtxt(csv, delimiter=",", skiprows=1).T
+    assert t[0] == 0 and np.all(np.diff(t) >= 0) and t[-1] == pytest.approx(d["duration_s"])
+    assert np.abs(v).max() <= 0.4 + 1e-9
+    assert (v < 0).any() == bool(d["cusps"])              # the reverse part drives backwards
+    grid = builtin_map("arena")
+    np.testing.assert_allclose([x[0], y[0]], grid.cell_to_world((2, 6)), atol=1e-9)
+    np.testing.assert_allclose([x[-1], y[-1]], grid.cell_to_world((36, 40)), atol=1e-9)
+    # any path: a grid path at the default limits, and a smoothed one for a round robot
+    code, out, _ = run(capsys, "plan", ARENA, "-s", "2,6", "-g", "36,40",
+                       "--trajectory", tmp_path / "g.csv", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["duration_s"] >= d["length"] * grid.resolution / 0.5
+    code, out, _ = run(capsys, "plan", ARENA, "--world", "-s", "0.25,0.25", "-g", "2.75,2.75",
+                       "--radius", "0.15", "--smooth", "--trajectory", tmp_path / "r.csv")
+    assert code == 0 and "duration" in out
+
+
+@pytest.mark.parametrize("args, words", [
+    (["--max-speed", "0.3"], "--max-speed goes with --trajectory FILE.csv"),
+    (["--trajectory", "t.txt"], "--trajectory t.txt: use a .csv file name"),
+    (["--trajectory", "t.csv", "--max-accel", "-1"], "--max-accel must be a number > 0"),
+    (["-a", "sipp", "--trajectory", "t.csv"], "--trajectory does not apply to -a sipp"),
+])
+def test_bad_trajectory_flags(capsys, tmp_path, monkeypatch, args, words):
+    monkeypatch.chdir(tmp_path)
+    code, _, err = run(capsys, "plan", ARENA, "-s", "2,6", "-g", "36,40", *args)
+    assert code == 2 and words in one_line_error(err)
+    assert not (tmp_path / "t.csv").exists()

@@ -37,6 +37,12 @@ from navlab.cli.examples import examples
 from navlab.cli.explain import explain
 from navlab.cli.policy import policy
 from navlab.cli.pose import POSE_DEFAULTS, pose_options, pose_requested
+from navlab.cli.trajectory import (
+    TRAJECTORY_DEFAULTS,
+    check_trajectory_flags,
+    trajectory_options,
+    write_trajectory,
+)
 from navlab.cli.replan import replan
 from navlab.cli.robot import robot_options, robot_requested, run_robot_plan
 from navlab.cli.serve import serve
@@ -268,6 +274,7 @@ Examples:
 @search_options
 @robot_options
 @pose_options
+@trajectory_options
 @sipp_options
 def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str | None,
          tie_break: str | None, weight: float | None, connectivity: int,
@@ -278,8 +285,13 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
     """Plan one path on MAP and print it. Robot options (--world, --radius, ...) plan in metres."""
     temporal = {k: robot.pop(k) for k in SIPP_DEFAULTS}
     pose = {k: robot.pop(k) for k in POSE_DEFAULTS}
+    traj = {k: robot.pop(k) for k in TRAJECTORY_DEFAULTS}
+    check_trajectory_flags(traj)
+    if algorithm == "sipp" and traj["trajectory"] is not None:
+        raise InvalidOption("--trajectory does not apply to -a sipp (its path has its own "
+                            "times: --json gives them)")
     if algorithm != "sipp" and (pose_requested(pose, start, goal) or _is_pose(algorithm)):
-        return _plan_pose(map_file, start, goal, algorithm, pose, robot, temporal,
+        return _plan_pose(map_file, start, goal, algorithm, pose, robot, temporal, traj,
                           json_out=json_out, plot=plot, view=view, unknown=unknown,
                           max_expansions=max_expansions, time_limit=time_limit,
                           planner_opts=planner_opts, moves=(heuristic, weight, tie_break,
@@ -308,7 +320,7 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
     budget = _budget(max_expansions, time_limit)
     if robot_requested(robot):
         return run_robot_plan(map_file, start, goal, algorithm, opts, budget, json_out, plot,
-                              unknown, robot, view=view)
+                              unknown, robot, view=view, trajectory=traj)
     s = parse_cell(start, "--start", world_flag=True)
     g = parse_cell(goal, "--goal", world_flag=True)
     if plot is not None:
@@ -322,12 +334,17 @@ def plan(map_file: Path, start: str, goal: str, algorithm: str, heuristic: str |
 
         with writing("--plot", plot):
             plot_result(grid, result, plot, view=view)
+    duration = write_trajectory(result, grid, traj)
     if json_out:
         d = result.to_dict()
         d["map"] = map_dict(grid, map_file)
+        if traj["trajectory"] is not None:
+            d["duration_s"] = duration
         echo(json.dumps(d))
     else:
         print_result(result, grid)
+        if duration is not None:
+            echo(f"  duration  {fmt(duration, 3)} s ({traj['trajectory']})")
         if plot is not None:
             echo(f"picture: {plot}")
     return status_code([result])
@@ -343,7 +360,8 @@ POSE_PLANNERS = ("hybrid-astar",)
 
 
 def _plan_pose(map_file: Path, start: str, goal: str, algorithm: str, pose: dict[str, Any],
-               robot: dict[str, Any], temporal: dict[str, Any], *, json_out: bool,
+               robot: dict[str, Any], temporal: dict[str, Any], traj: dict[str, Any], *,
+               json_out: bool,
                plot: Path | None, view: str, unknown: str, max_expansions: int | None,
                time_limit: float | None, planner_opts: tuple[str, ...],
                moves: tuple[Any, ...]) -> int:
@@ -378,7 +396,7 @@ def _plan_pose(map_file: Path, start: str, goal: str, algorithm: str, pose: dict
     opts = _search_options(None, None, 8, 2 ** 0.5, False, None, None, planner_opts)
     return run_pose_plan(map_file, start, goal, algorithm, explicit, opts,
                          _budget(max_expansions, time_limit), json_out, plot, unknown, pose,
-                         bool(robot.get("world")), view)
+                         bool(robot.get("world")), view, traj)
 
 
 def _plan_sipp(map_file: Path, start: str, goal: str, temporal: dict[str, Any],

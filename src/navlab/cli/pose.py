@@ -151,8 +151,11 @@ def _pose_dict(r: Any, grid: Any, world: bool) -> dict[str, Any]:
 
 def run_pose_plan(map_file: Path, start: str, goal: str, algorithm: str, explicit: bool,
                   opts: dict[str, Any], budget: Any, json_out: bool, plot: Path | None,
-                  unknown: str, pose: dict[str, Any], world: bool, view: str) -> int:
+                  unknown: str, pose: dict[str, Any], world: bool, view: str,
+                  traj: dict[str, Any] | None = None) -> int:
     """``navlab plan`` in (x, y, theta)."""
+    from navlab.cli.trajectory import write_trajectory
+
     from navlab.cli import _options as cli
     from navlab.planners.api import plan as plan_path
 
@@ -169,9 +172,17 @@ def run_pose_plan(map_file: Path, start: str, goal: str, algorithm: str, explici
 
         with cli.writing("--plot", plot):
             plot_result(grid, result, plot, view=view)
+    traj = traj or {}
+    duration = write_trajectory(result, grid, traj, kinematics=result.options.get("kinematics"))
+    if duration is None and result.found:   # the duration alone, at the default limits
+        from navlab.cli.trajectory import trajectory_duration
+
+        duration = trajectory_duration(result, grid, traj,
+                                       kinematics=result.options.get("kinematics"))
     if json_out:
         d = _pose_dict(result, grid, world)
         d["map"] = cli.map_dict(grid, map_file)
+        d["duration_s"] = duration
         cli.echo(json.dumps(d))
     else:
         cli.print_result(result, grid)
@@ -189,6 +200,10 @@ def run_pose_plan(map_file: Path, start: str, goal: str, algorithm: str, explici
             end = poses[-1]
             echo(f"  end       {cli.fmt(end[0])},{cli.fmt(end[1])} facing "
                  f"{math.degrees(end[2]):.4g} deg")
+            if duration is not None:
+                where = f" ({traj['trajectory']})" if traj.get("trajectory") else \
+                    " (at the default limits; --trajectory FILE.csv writes it)"
+                echo(f"  duration  {cli.fmt(duration, 3)} s{where}")
         if plot is not None:
             cli.echo(f"picture: {plot}")
     return cli.status_code([result])

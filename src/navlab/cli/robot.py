@@ -138,8 +138,11 @@ def run_robot_plan(
     robot: dict[str, Any],
     *,
     view: str = "known",
+    trajectory: dict[str, Any] | None = None,
 ) -> int:
     """``navlab plan`` with robot options: plan, post-process, export, print."""
+    from navlab.cli.trajectory import write_trajectory
+
     from navlab.cli import _options as cli
     from navlab.core.problem import MoveModel
     from navlab.cspace import CSpace
@@ -210,9 +213,14 @@ def run_robot_plan(
         with cli.writing("--plot", plot):
             plot_robot_plans([plan], plot, processed=[processed] if processed else None,
                              view=view)
+    traj = trajectory or {}
+    duration = write_trajectory(plan.result, grid, traj, points=None if processed is None
+                                else grid.world_to_point(processed.points_xy))
     if json_out:
         d = plan.to_dict()
         d["map"] = cli.map_dict(grid, map_file)
+        if traj.get("trajectory") is not None:
+            d["duration_s"] = duration
         if processed is not None:
             d["postprocess"] = processed.to_dict()
         d["waypoints_xy"] = None if waypoints_xy is None else [
@@ -226,6 +234,8 @@ def run_robot_plan(
         _print_robot(plan, processed, waypoints_xy)
         if export is not None and plan.found:
             cli.echo(f"  exported  {export} ({frame} frame)")
+        if duration is not None:
+            cli.echo(f"  duration  {cli.fmt(duration, 3)} s ({traj['trajectory']})")
         if plot is not None:
             cli.echo(f"picture: {plot}")
     if plan.reason is not None:

@@ -81,7 +81,9 @@ def motion_poses(start: tuple[float, float, float], motions: list[tuple[float, f
             continue
         travel = (rho * abs(length) if math.isnan(kappa)
                   else abs(length) * (1.0 + rho * abs(kappa)))
-        n = max(1, math.ceil(travel / step - 1e-9))
+        turn = abs(length) if math.isnan(kappa) else abs(length * kappa)
+        # at most ``step`` for any point of the footprint, and at most 22.5 degrees
+        n = max(1, math.ceil(travel / step - 1e-9), math.ceil(turn / (math.pi / 8) - 1e-9))
         p = _sample(x, y, th, kappa, length, n)
         parts.append(p)
         x, y, th = float(p[-1, 0]), float(p[-1, 1]), float(p[-1, 2])
@@ -96,17 +98,20 @@ def _heading(value: Any, name: str) -> float | None:
     return wrap(check_number(name, value, low=-math.inf, strict=True))
 
 
-def _pose(value: Any, name: str) -> tuple[float, float, float] | None:
+def _pose(value: Any, name: str) -> tuple[float, float, float | None] | None:
+    """``(x, y, theta)``, theta in radians (``None``: any heading, for a goal)."""
     if value is None:
         return None
     try:
-        x, y, th = (float(v) for v in value)
+        x, y, th = value
+        x, y = float(x), float(y)
+        th = None if th is None else float(th)
     except (TypeError, ValueError):
         raise InvalidOption(f"{name} must be (x, y, theta) with theta in radians; "
                             f"got {value!r}") from None
-    if not all(math.isfinite(v) for v in (x, y, th)):
+    if not all(math.isfinite(v) for v in (x, y, 0.0 if th is None else th)):
         raise InvalidOption(f"{name} must be finite numbers; got {value!r}")
-    return x, y, wrap(th)
+    return x, y, None if th is None else wrap(th)
 
 
 @dataclass
@@ -150,14 +155,15 @@ class PoseQuery:
                                                                     "goal_heading")
         sx, sy = (sp[0], sp[1]) if sp else (float(problem.start[0]), float(problem.start[1]))
         gx, gy = (gp[0], gp[1]) if gp else (float(problem.goal[0]), float(problem.goal[1]))
-        if sp is not None:
+        if sp is not None and sp[2] is not None:
             s_th = sp[2]
         elif sh is not None:
             s_th = sh
-        else:   # facing the goal
+        else:   # facing the goal (rows grow downwards)
             s_th = math.atan2(-(gy - sy), gx - sx) if (gx, gy) != (sx, sy) else 0.0
-        free = gp is None and gh is None
-        g_th = gp[2] if gp is not None else (gh if gh is not None else s_th)
+        g_given = gp[2] if gp is not None and gp[2] is not None else gh
+        free = g_given is None
+        g_th = s_th if g_given is None else g_given
         grid = problem.grid
         cache = grid._cache
         clear = cache.get("clearance_edge_wall")

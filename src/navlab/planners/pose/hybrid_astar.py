@@ -298,7 +298,9 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
                 if len(p) == 0:
                     continue
                 poses_up.append(p)
-                dirs.append(np.full(len(p), 1 if s > 0 else -1, dtype=np.int8))
+                # a turn on the spot drives neither way: 0 here, the neighbours' below
+                dirs.append(np.full(len(p), 0 if math.isnan(kappa) else (1 if s > 0 else -1),
+                                    dtype=np.int8))
                 pose = (float(p[-1, 0]), float(p[-1, 1]), float(p[-1, 2]))
                 if math.isnan(kappa):
                     rmin = 0.0
@@ -313,10 +315,14 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
             end = q.up(tuple(goal_pose_found))  # type: ignore[arg-type]
             cells[-1] = end
             d = np.concatenate(dirs)
-            if len(d) > 1:
-                d[0] = d[1]
+            # turns on the spot (and the start) take the direction of the next motion
+            # that drives (else the last one), so that turning never makes a cusp
+            nz = np.flatnonzero(d)
+            if len(nz) == 0:
+                d[:] = 1
             else:
-                d[0] = 1
+                nxt = np.searchsorted(nz, np.arange(len(d)))
+                d = d[nz[np.minimum(nxt, len(nz) - 1)]]
             cells.setflags(write=False)
             d.setflags(write=False)
         else:
@@ -392,12 +398,14 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
         # analytic expansion, more often near the goal
         if expanded >= next_try:
             tried += 1
-            order = sorted(free_goals, key=lambda gg: math.hypot(gg[0] - x, gg[1] - y)
-                           + abs(wrap(gg[2] - th)))
-            for goal in order:
+            # the goal's headings by the cost of the curve to each, cheapest first
+            tries = []
+            for goal in free_goals:
                 motions = _curve_motions(q, here, goal, w, last_dir)
-                if motions is None:
-                    continue
+                if motions is not None:
+                    tries.append((_cost(q, motions, last_dir, w)[0], goal, motions))
+            tries.sort(key=lambda t: t[0])
+            for _c, goal, motions in tries:
                 samples = motion_poses(here, motions, q.step, rho)
                 if q.samples_free(samples):
                     goal_pose_found = list(goal)
