@@ -141,7 +141,7 @@ def test_trajectory_csv_in_time_under_the_limits(capsys, tmp_path):
     d = json.loads(out)
     assert code == 0 and d["duration_s"] > 0
     assert csv.read_text().splitlines()[0] == "t,x,y,theta,v,omega"
-    t, x, y, th, v, w = np.loadtxt(csv, delimiter=",", skiprows=1).T
+    t, x, y, _th, v, _w = np.loadtxt(csv, delimiter=",", skiprows=1).T
     assert t[0] == 0 and np.all(np.diff(t) >= 0) and t[-1] == pytest.approx(d["duration_s"])
     assert np.abs(v).max() <= 0.4 + 1e-9
     assert (v < 0).any() == bool(d["cusps"])              # the reverse part drives backwards

@@ -37,16 +37,16 @@ from navlab.cli.examples import examples
 from navlab.cli.explain import explain
 from navlab.cli.policy import policy
 from navlab.cli.pose import POSE_DEFAULTS, pose_options, pose_requested
+from navlab.cli.replan import replan
+from navlab.cli.robot import robot_options, robot_requested, run_robot_plan
+from navlab.cli.serve import serve
+from navlab.cli.simulate import simulate
 from navlab.cli.trajectory import (
     TRAJECTORY_DEFAULTS,
     check_trajectory_flags,
     trajectory_options,
     write_trajectory,
 )
-from navlab.cli.replan import replan
-from navlab.cli.robot import robot_options, robot_requested, run_robot_plan
-from navlab.cli.serve import serve
-from navlab.cli.simulate import simulate
 from navlab.cli.warmup import warmup
 from navlab.core.errors import (
     EXIT_BAD_INPUT,

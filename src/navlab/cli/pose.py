@@ -154,9 +154,8 @@ def run_pose_plan(map_file: Path, start: str, goal: str, algorithm: str, explici
                   unknown: str, pose: dict[str, Any], world: bool, view: str,
                   traj: dict[str, Any] | None = None) -> int:
     """``navlab plan`` in (x, y, theta)."""
-    from navlab.cli.trajectory import write_trajectory
-
     from navlab.cli import _options as cli
+    from navlab.cli.trajectory import write_trajectory
     from navlab.planners.api import plan as plan_path
 
     name = _planner_names(algorithm, explicit)

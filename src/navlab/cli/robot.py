@@ -141,9 +141,8 @@ def run_robot_plan(
     trajectory: dict[str, Any] | None = None,
 ) -> int:
     """``navlab plan`` with robot options: plan, post-process, export, print."""
-    from navlab.cli.trajectory import write_trajectory
-
     from navlab.cli import _options as cli
+    from navlab.cli.trajectory import write_trajectory
     from navlab.core.problem import MoveModel
     from navlab.cspace import CSpace
     from navlab.path import postprocess, write_waypoints
