@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from navlab.core.errors import InvalidOption
-from navlab.curves import WORDS, dubins, dubins_length
+from navlab.curves import WORDS, dubins, dubins_length, dubins_lengths
 
 
 def _pairs(n, seed):
@@ -51,6 +51,14 @@ def test_the_length_is_ompls_on_ten_thousand_pairs():
         worst = max(worst, abs(got - want) / max(want, 1e-12))
     assert worst <= 1e-9, worst
     assert words == set(WORDS)            # every word was the shortest somewhere
+
+
+def test_the_batch_is_the_one_by_one_length():
+    q0, q1, _r = _pairs(500, 3)
+    want = [dubins(a, b, 2.0).length for a, b in zip(q0, q1, strict=True)]
+    np.testing.assert_allclose(dubins_lengths(q0, q1, 2.0), want, rtol=1e-12)
+    np.testing.assert_allclose(dubins_lengths(q0, q1[0], 2.0),
+                               [dubins_length(a, q1[0], 2.0) for a in q0], rtol=1e-12)
 
 
 def test_the_pieces_end_at_the_goal_and_the_samples_are_a_step_apart():

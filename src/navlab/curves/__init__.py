@@ -8,8 +8,8 @@
 Poses are ``(x, y, theta)``, theta in radians; lengths in the poses' units.
 """
 
-from navlab.curves.dubins import WORDS, Curve, dubins, dubins_length
+from navlab.curves.dubins import WORDS, Curve, dubins, dubins_length, dubins_lengths
 from navlab.curves.reeds_shepp import reeds_shepp, reeds_shepp_length, reeds_shepp_lengths
 
-__all__ = ["WORDS", "Curve", "dubins", "dubins_length", "reeds_shepp", "reeds_shepp_length",
-           "reeds_shepp_lengths"]
+__all__ = ["WORDS", "Curve", "dubins", "dubins_length", "dubins_lengths", "reeds_shepp",
+           "reeds_shepp_length", "reeds_shepp_lengths"]

@@ -25,11 +25,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
-from numpy.typing import NDArray
+from numpy.typing import ArrayLike, NDArray
 
 from navlab.core.errors import InvalidOption
+from navlab.core.jit import njit
 
-__all__ = ["WORDS", "Curve", "dubins", "dubins_length"]
+__all__ = ["WORDS", "Curve", "dubins", "dubins_length", "dubins_lengths"]
 
 #: the six candidate words
 WORDS = ("LSL", "RSR", "LSR", "RSL", "RLR", "LRL")
@@ -37,56 +38,95 @@ WORDS = ("LSL", "RSR", "LSR", "RSL", "RLR", "LRL")
 _TAU = 2.0 * math.pi
 
 
+@njit(cache=True)
 def _mod(a: float) -> float:
     """``a`` in [0, 2 pi)."""
-    m = math.fmod(a, _TAU)
-    return m + _TAU if m < 0 else (0.0 if m >= _TAU else m)
+    m = a - _TAU * math.floor(a / _TAU)
+    return m if m < _TAU else 0.0
+
+
+@njit(cache=True)
+def _word_k(k: int, a: float, b: float, d: float) -> tuple[bool, float, float, float]:
+    """Word ``WORDS[k]``: whether it exists, and its scaled piece lengths ``(t, p, q)``.
+
+    Turns in radians; compiled, for the lengths alone (:func:`dubins_lengths`).
+    """
+    sa, sb, ca, cb = math.sin(a), math.sin(b), math.cos(a), math.cos(b)
+    cab = math.cos(a - b)
+    if k == 0:      # LSL
+        p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb)
+        if p2 < 0:
+            return False, 0.0, 0.0, 0.0
+        th = math.atan2(cb - ca, d + sa - sb)
+        return True, _mod(th - a), math.sqrt(p2), _mod(b - th)
+    if k == 1:      # RSR
+        p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa)
+        if p2 < 0:
+            return False, 0.0, 0.0, 0.0
+        th = math.atan2(ca - cb, d - sa + sb)
+        return True, _mod(a - th), math.sqrt(p2), _mod(th - b)
+    if k == 2:      # LSR
+        p2 = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb)
+        if p2 < 0:
+            return False, 0.0, 0.0, 0.0
+        p = math.sqrt(p2)
+        th = math.atan2(-ca - cb, d + sa + sb) - math.atan2(-2.0, p)
+        return True, _mod(th - a), p, _mod(th - b)
+    if k == 3:      # RSL
+        p2 = -2.0 + d * d + 2.0 * cab - 2.0 * d * (sa + sb)
+        if p2 < 0:
+            return False, 0.0, 0.0, 0.0
+        p = math.sqrt(p2)
+        th = math.atan2(ca + cb, d - sa - sb) - math.atan2(2.0, p)
+        return True, _mod(a - th), p, _mod(b - th)
+    if k == 4:      # RLR
+        c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0
+        if abs(c) > 1.0:
+            return False, 0.0, 0.0, 0.0
+        p = _mod(_TAU - math.acos(c))
+        t = _mod(a - math.atan2(ca - cb, d - sa + sb) + p / 2.0)
+        return True, t, p, _mod(a - b - t + p)
+    # LRL
+    c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0
+    if abs(c) > 1.0:
+        return False, 0.0, 0.0, 0.0
+    p = _mod(_TAU - math.acos(c))
+    t = _mod(-a - math.atan2(ca - cb, d + sa - sb) + p / 2.0)
+    return True, t, p, _mod(b - a - t + p)
 
 
 def _word(word: str, a: float, b: float, d: float) -> tuple[float, float, float] | None:
     """The scaled piece lengths ``(t, p, q)`` of ``word`` (turns in radians), or ``None``."""
-    sa, sb, ca, cb = math.sin(a), math.sin(b), math.cos(a), math.cos(b)
-    cab = math.cos(a - b)
-    if word == "LSL":
-        p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb)
-        if p2 < 0:
-            return None
-        th = math.atan2(cb - ca, d + sa - sb)
-        return _mod(th - a), math.sqrt(p2), _mod(b - th)
-    if word == "RSR":
-        p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa)
-        if p2 < 0:
-            return None
-        th = math.atan2(ca - cb, d - sa + sb)
-        return _mod(a - th), math.sqrt(p2), _mod(th - b)
-    if word == "LSR":
-        p2 = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb)
-        if p2 < 0:
-            return None
-        p = math.sqrt(p2)
-        th = math.atan2(-ca - cb, d + sa + sb) - math.atan2(-2.0, p)
-        return _mod(th - a), p, _mod(th - b)
-    if word == "RSL":
-        p2 = -2.0 + d * d + 2.0 * cab - 2.0 * d * (sa + sb)
-        if p2 < 0:
-            return None
-        p = math.sqrt(p2)
-        th = math.atan2(ca + cb, d - sa - sb) - math.atan2(2.0, p)
-        return _mod(a - th), p, _mod(b - th)
-    if word == "RLR":
-        c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0
-        if abs(c) > 1.0:
-            return None
-        p = _mod(_TAU - math.acos(c))
-        t = _mod(a - math.atan2(ca - cb, d - sa + sb) + p / 2.0)
-        return t, p, _mod(a - b - t + p)
-    # LRL
-    c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0
-    if abs(c) > 1.0:
-        return None
-    p = _mod(_TAU - math.acos(c))
-    t = _mod(-a - math.atan2(ca - cb, d + sa - sb) + p / 2.0)
-    return t, p, _mod(b - a - t + p)
+    ok, t, p, q = _word_k(WORDS.index(word), a, b, d)
+    return (t, p, q) if ok else None
+
+
+@njit(cache=True)
+def _pose_length(x0: float, y0: float, t0: float, x1: float, y1: float, t1: float,
+                 radius: float) -> float:
+    """The shortest word's length from ``(x0, y0, t0)`` to ``(x1, y1, t1)``."""
+    dx, dy = x1 - x0, y1 - y0
+    d = math.sqrt(dx * dx + dy * dy) / radius
+    phi = math.atan2(dy, dx) if d > 0 else 0.0
+    a, b = _mod(t0 - phi), _mod(t1 - phi)
+    best = math.inf
+    for k in range(6):
+        ok, t, p, q = _word_k(k, a, b, d)
+        if ok:
+            best = min(best, t + p + q)
+    return best * radius
+
+
+@njit(cache=True)
+def _lengths(q0: NDArray[np.float64], q1: NDArray[np.float64],
+             radius: float) -> NDArray[np.float64]:
+    n = max(len(q0), len(q1))
+    out = np.empty(n)
+    for i in range(n):
+        a = q0[i if len(q0) > 1 else 0]
+        b = q1[i if len(q1) > 1 else 0]
+        out[i] = _pose_length(a[0], a[1], a[2], b[0], b[1], b[2], radius)
+    return out
 
 
 @dataclass(frozen=True)
@@ -214,5 +254,25 @@ def dubins_length(q0: Sequence[float], q1: Sequence[float], radius: float) -> fl
     >>> round(dubins_length((0, 0, 0), (0, 0, 3.141592653589793), 1.0), 6)   # 7 pi / 3
     7.330383
     """
-    _start, _w, tpq = _solve(q0, q1, radius)
-    return float(sum(tpq) * radius)
+    a0, a1 = _inputs(q0, q1, radius)
+    return float(_pose_length(*a0, *a1, float(radius)))
+
+
+def dubins_lengths(q0: ArrayLike, q1: ArrayLike, radius: float) -> NDArray[np.float64]:
+    """:func:`dubins_length` of many pose pairs: ``(n, 3)`` arrays (or one pose each).
+
+    Examples
+    --------
+    >>> dubins_lengths([(0, 0, 0), (1, 0, 0)], (3, 0, 0), 1.0).round(9).tolist()
+    [3.0, 2.0]
+    """
+    a = np.ascontiguousarray(q0, dtype=np.float64).reshape(-1, 3)
+    b = np.ascontiguousarray(q1, dtype=np.float64).reshape(-1, 3)
+    if not (isinstance(radius, int | float) and math.isfinite(radius) and radius > 0):
+        raise InvalidOption(f"radius must be a number > 0, got {radius!r}")
+    if len(a) != len(b) and len(a) != 1 and len(b) != 1:
+        raise InvalidOption(f"q0 and q1 must have the same number of poses (or one); got "
+                            f"{len(a)} and {len(b)}")
+    if not (np.all(np.isfinite(a)) and np.all(np.isfinite(b))):
+        raise InvalidOption("a pose is not a finite number")
+    return _lengths(a, b, float(radius))
