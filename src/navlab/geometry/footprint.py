@@ -259,6 +259,42 @@ class Footprint:
             return f"rect:{length:g},{width:g}" + (f",{off:g}" if off else "")
         return "polygon:" + ";".join(f"{x:g},{y:g}" for x, y in v)
 
+    @property
+    def cover(self) -> NDArray[np.float64]:
+        """Discs ``(x, y, r)`` in the robot's frame whose union holds the footprint.
+
+        Along the longer side of its bounding box, as many as its length over its
+        width (rounded up): a long robot near a wall is found free by their clearance
+        alone, without testing squares. Empty for a disc.
+
+        Examples
+        --------
+        >>> Footprint.rect(4.0, 2.0, 1.0).cover.round(4).tolist()
+        [[0.0, 0.0, 1.4142], [2.0, 0.0, 1.4142]]
+        """
+        got = self.__dict__.get("_cover")
+        if got is not None:
+            return got
+        if self.is_disc:
+            out = np.zeros((0, 3))
+        else:
+            x0, y0 = self.vertices.min(axis=0)
+            x1, y1 = self.vertices.max(axis=0)
+            along_x = (x1 - x0) >= (y1 - y0)
+            long, short = (x1 - x0, y1 - y0) if along_x else (y1 - y0, x1 - x0)
+            n = max(1, math.ceil(long / short - 1e-9))
+            a = long / n
+            r = math.hypot(a / 2.0, short / 2.0)
+            t = (np.arange(n) + 0.5) * a
+            if along_x:
+                out = np.column_stack([x0 + t, np.full(n, (y0 + y1) / 2.0), np.full(n, r)])
+            else:
+                out = np.column_stack([np.full(n, (x0 + x1) / 2.0), y0 + t, np.full(n, r)])
+        out = np.ascontiguousarray(out, dtype=np.float64)
+        out.setflags(write=False)
+        self.__dict__["_cover"] = out
+        return out
+
     def scaled(self, k: float) -> Footprint:
         """The footprint in other units (``k`` = new units per old: ``1 / resolution``)."""
         if self.is_disc:
@@ -408,7 +444,8 @@ def _square_hit(wx: NDArray[np.float64], wy: NDArray[np.float64], radius: float,
 def _pose_hits(blocked: NDArray[np.bool_], clear: NDArray[np.float64],
                vx: NDArray[np.float64], vy: NDArray[np.float64], radius: float,
                reach: float, x: float, y: float, th: float, pad: float, closed: bool,
-               wx: NDArray[np.float64], wy: NDArray[np.float64]) -> bool:
+               wx: NDArray[np.float64], wy: NDArray[np.float64],
+               cover: NDArray[np.float64]) -> bool:
     h, w = blocked.shape
     ix, iy = math.floor(x + 0.5), math.floor(y + 0.5)
     if 0 <= ix < w and 0 <= iy < h:
@@ -417,6 +454,22 @@ def _pose_hits(blocked: NDArray[np.bool_], clear: NDArray[np.float64],
             return False  # nothing within reach: no square to look at
     m = len(vx)
     c, s = math.cos(th), math.sin(th)
+    if len(cover):
+        # the discs that cover the footprint, each clear of every square: free
+        free = True
+        for j in range(len(cover)):
+            cx = x + c * cover[j, 0] - s * cover[j, 1]
+            cy = y - s * cover[j, 0] - c * cover[j, 1]
+            jx, jy = math.floor(cx + 0.5), math.floor(cy + 0.5)
+            if not (0 <= jx < w and 0 <= jy < h):
+                free = False
+                break
+            off = math.sqrt((cx - jx) ** 2 + (cy - jy) ** 2)
+            if clear[jy, jx] - off <= cover[j, 2] + pad + 1e-9:
+                free = False
+                break
+        if free:
+            return False
     if m == 0:
         xmin, xmax, ymin, ymax = x - radius, x + radius, y - radius, y + radius
     else:
@@ -445,14 +498,14 @@ def _pose_hits(blocked: NDArray[np.bool_], clear: NDArray[np.float64],
 def _poses_hits(blocked: NDArray[np.bool_], clear: NDArray[np.float64],
                 vx: NDArray[np.float64], vy: NDArray[np.float64], radius: float, reach: float,
                 poses: NDArray[np.float64], pad: float, closed: bool,
-                first_only: bool) -> NDArray[np.bool_]:
+                first_only: bool, cover: NDArray[np.float64]) -> NDArray[np.bool_]:
     n = len(poses)
     out = np.zeros(n, dtype=np.bool_)
     wx = np.empty(max(len(vx), 1))
     wy = np.empty(max(len(vx), 1))
     for k in range(n):
         if _pose_hits(blocked, clear, vx, vy, radius, reach, poses[k, 0], poses[k, 1],
-                      poses[k, 2], pad, closed, wx, wy):
+                      poses[k, 2], pad, closed, wx, wy, cover):
             out[k] = True
             if first_only:
                 break
@@ -509,7 +562,7 @@ def poses_collide(blocked: NDArray[np.bool_], clear: NDArray[np.float64],
     v = footprint.vertices
     return _poses_hits(b, c, np.ascontiguousarray(v[:, 0]), np.ascontiguousarray(v[:, 1]),
                        footprint.radius, footprint.circumscribed_radius, p, float(pad),
-                       bool(closed), bool(first_only))
+                       bool(closed), bool(first_only), footprint.cover)
 
 
 def motion_step(footprint: Footprint, step: float) -> tuple[float, float]:

@@ -29,6 +29,7 @@ from navlab.core.jit import njit
 from navlab.core.problem import Problem
 from navlab.geometry.footprint import Footprint, poses_collide
 from navlab.planners._continuous import check_choice, check_int, check_number
+from navlab.planners.pose._kernels import sample_at, sample_count
 
 __all__ = ["KINEMATICS", "PoseQuery", "motion_poses", "wrap"]
 
@@ -51,18 +52,7 @@ def _sample(x: float, y: float, th: float, kappa: float, length: float,
     """``n`` poses along one motion from ``(x, y, th)`` (Y-up frame), the start left out."""
     out = np.empty((n, 3))
     for k in range(1, n + 1):
-        s = length * k / n
-        if math.isnan(kappa):                     # a turn on the spot by angle ``length``
-            out[k - 1, 0], out[k - 1, 1], out[k - 1, 2] = x, y, th + s
-        elif kappa == 0.0:
-            out[k - 1, 0] = x + s * math.cos(th)
-            out[k - 1, 1] = y + s * math.sin(th)
-            out[k - 1, 2] = th
-        else:
-            t1 = th + kappa * s
-            out[k - 1, 0] = x + (math.sin(t1) - math.sin(th)) / kappa
-            out[k - 1, 1] = y - (math.cos(t1) - math.cos(th)) / kappa
-            out[k - 1, 2] = t1
+        out[k - 1, 0], out[k - 1, 1], out[k - 1, 2] = sample_at(x, y, th, kappa, length, k, n)
     return out
 
 
@@ -79,11 +69,8 @@ def motion_poses(start: tuple[float, float, float], motions: list[tuple[float, f
     for kappa, length in motions:
         if length == 0.0:
             continue
-        travel = (rho * abs(length) if math.isnan(kappa)
-                  else abs(length) * (1.0 + rho * abs(kappa)))
-        turn = abs(length) if math.isnan(kappa) else abs(length * kappa)
         # at most ``step`` for any point of the footprint, and at most 22.5 degrees
-        n = max(1, math.ceil(travel / step - 1e-9), math.ceil(turn / (math.pi / 8) - 1e-9))
+        n = sample_count(kappa, length, step, rho)
         p = _sample(x, y, th, kappa, length, n)
         parts.append(p)
         x, y, th = float(p[-1, 0]), float(p[-1, 1]), float(p[-1, 2])

@@ -55,6 +55,14 @@ from navlab.planners._continuous import (
     waypoint_result,
 )
 from navlab.planners.pose._common import PoseQuery, motion_poses, pose_stats, wrap
+from navlab.planners.pose._kernels import (
+    H_DUBINS,
+    H_EUCLID,
+    H_REEDS_SHEPP,
+    expand,
+    lattice_key,
+)
+from navlab.planners.pose._kernels import heuristic as _heuristic
 from navlab.planners.registry import PlannerSpec, register
 from navlab.planners.timing import Stopwatch
 
@@ -241,7 +249,6 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
     field, _ = _lower_bounds(q)
     H, W = field.shape
     K = q.headings
-    dth = _TAU / K
     rho = q.rho
 
     start_up, goal_up = q.up(q.start), q.up(q.goal)
@@ -249,31 +256,25 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
         (goal_up[0], goal_up[1], wrap(goal_up[2] + k * _TAU / 8)) for k in range(8)]
     free_goals = [gp for gp in goals_up if not q.collides(np.array([q.up(gp)]))[0]]
 
-    if q.kinematics == "car":
-        from navlab.curves import reeds_shepp_lengths
-
-        def h_curve(poses: NDArray[np.float64]) -> NDArray[np.float64]:
-            return np.min([reeds_shepp_lengths(poses, gp, q.radius) for gp in free_goals],
-                          axis=0)
-    elif q.kinematics == "car-forward":
-        from navlab.curves import dubins_length
-
-        def h_curve(poses: NDArray[np.float64]) -> NDArray[np.float64]:
-            return np.array([min(dubins_length(p, gp, q.radius) for gp in free_goals)
-                             for p in poses])
-    else:
-        def h_curve(poses: NDArray[np.float64]) -> NDArray[np.float64]:
-            return np.hypot(poses[:, 0] - goal_up[0], poses[:, 1] - goal_up[1])
+    hmode = {"car": H_REEDS_SHEPP, "car-forward": H_DUBINS}.get(q.kinematics, H_EUCLID)
+    goals_arr = np.array(free_goals if free_goals else [goal_up], dtype=np.float64)
+    radius_h = q.radius if q.radius > 0 else 1.0
+    fp_x = np.ascontiguousarray(q.footprint.vertices[:, 0])
+    fp_y = np.ascontiguousarray(q.footprint.vertices[:, 1])
+    prim_arr = np.array(prims, dtype=np.float64).reshape(-1, 2)
+    ends = np.empty((len(prims), 3))
+    keys = np.empty(len(prims), dtype=np.int64)
+    hs = np.empty(len(prims))
+    # each primitive's cost, and whether it drives (a turn on the spot does not)
+    prim_cost = [_cost(q, [m], 0.0, w)[0] for m in prims]
+    prim_dir = [0.0 if math.isnan(m[0]) else (1.0 if m[1] > 0 else -1.0) for m in prims]
+    cusp = w["direction_change_penalty"]
 
     def key(x: float, y_up: float, th: float) -> int:
-        ix, iy = round(x), round(-y_up)
-        if not (0 <= ix < W and 0 <= iy < H):
-            return -1
-        return (round(th / dth) % K * H + iy) * W + ix
+        return int(lattice_key(x, y_up, th, K, H, W))
 
-    def h2d(x: float, y_up: float) -> float:
-        ix, iy = round(x), round(-y_up)
-        return float(field[iy, ix]) if 0 <= ix < W and 0 <= iy < H else math.inf
+    def heuristic1(x: float, y_up: float, th: float) -> float:
+        return float(_heuristic(x, y_up, th, hmode, goals_arr, radius_h, field))
 
     def result(status: PlanStatus, nodes: list[Any] | None = None, last: int = -1,
                tail: list[Motion] | None = None, expanded: int = 0, generated: int = 0,
@@ -348,7 +349,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
         return r
 
     goal_pose_found: list[float] = list(goal_up)
-    if not math.isfinite(h2d(start_up[0], start_up[1])) or not free_goals:
+    if not math.isfinite(heuristic1(*start_up)) or not free_goals:
         return result(PlanStatus.NO_PATH)
 
     # the trivial query: already there
@@ -359,17 +360,12 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
             nodes0 = [(start_up[0], start_up[1], start_up[2], 0.0, -1, (0.0, 0.0), 0.0)]
             return result(PlanStatus.FOUND, nodes0, 0, [])
 
-    def heuristic(poses: NDArray[np.float64]) -> NDArray[np.float64]:
-        hc = h_curve(poses)
-        h2 = np.array([h2d(p[0], p[1]) for p in poses])
-        return np.maximum(hc, h2)
-
     # node: (x, y_up, theta, g, parent, motion, direction)
     nodes: list[tuple[float, float, float, float, int, Motion, float]] = [
         (start_up[0], start_up[1], start_up[2], 0.0, -1, (0.0, 0.0), 0.0)]
     best: dict[int, float] = {key(*start_up): 0.0}
     closed: set[int] = set()
-    h0 = float(heuristic(np.array([start_up]))[0])
+    h0 = heuristic1(*start_up)
     heap: list[tuple[float, int, int]] = [(h0, 0, 0)]
     counter = 1
     expanded = generated = frontier = tried = 0
@@ -412,26 +408,28 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
                     return result(PlanStatus.FOUND, nodes, i, motions, expanded, generated,
                                   frontier, tried)
             next_try = expanded + max(1, int(h_here / (4.0 * plen)))
-        # children
-        for kappa, s in prims:
-            samples = motion_poses(here, [(kappa, s)], q.step, rho)
-            end = samples[-1]
-            ck = key(float(end[0]), float(end[1]), float(end[2]))
-            if ck < 0 or ck in closed or ck == k:
+        # children: driven, checked, keyed and estimated in one compiled call
+        expand(q.blocked, q.clear, fp_x, fp_y, q.footprint.radius, rho, q.step, prim_arr,
+               x, y, th, K, field, hmode, goals_arr, radius_h, ends, keys, hs,
+               q.footprint.cover)
+        q.checks += len(prims)
+        for j in range(len(prims)):
+            ck = int(keys[j])
+            if ck < 0 or ck == k or ck in closed:
                 continue
-            if not q.samples_free(samples):
-                continue
-            step_cost, nd = _cost(q, [(kappa, s)], last_dir, w)
-            if math.isnan(kappa):
+            nd = prim_dir[j]
+            g2 = g + prim_cost[j] + (cusp if nd != 0.0 and last_dir != 0.0 and nd != last_dir
+                                     else 0.0)
+            if nd == 0.0:
                 nd = last_dir
-            g2 = g + step_cost
             if g2 >= best.get(ck, math.inf) - 1e-12:
                 continue
-            best[ck] = g2
-            h2 = float(heuristic(end.reshape(1, 3))[0])
+            h2 = float(hs[j])
             if not math.isfinite(h2):
                 continue
-            nodes.append((float(end[0]), float(end[1]), float(end[2]), g2, i, (kappa, s), nd))
+            best[ck] = g2
+            e = ends[j]
+            nodes.append((float(e[0]), float(e[1]), float(e[2]), g2, i, prims[j], nd))
             heapq.heappush(heap, (g2 + h2, counter, len(nodes) - 1))
             counter += 1
             generated += 1
