@@ -112,8 +112,21 @@ def movingai_problems(names: list[str], queries: int, seed: int) -> list[dict]:
         grid = load_map(path)
         scen = read_scenarios(DATA / f"{name}.map.scen")
         occ = grid.occupancy
+        # lines whose ends are joined where the car's half width fits (the 2D bound), from
+        # the middle buckets (the longest ones cross the whole map through doors a car of
+        # this size rarely passes)
+        from scipy import ndimage
+
+        from navlab.cspace.clearance import clearance_cells
+
+        wide = clearance_cells(grid, edge_is_wall=True) > fp.inscribed_radius + 0.5
+        labels, _ = ndimage.label(wide, structure=np.ones((3, 3)))
+        top = max(s.bucket for s in scen)
         picked = 0
-        for s in sorted(scen, key=lambda s: -s.bucket):
+        for s in sorted(scen, key=lambda s: abs(s.bucket - top // 2)):
+            a, c = labels[s.start[1], s.start[0]], labels[s.goal[1], s.goal[0]]
+            if a == 0 or a != c:
+                continue
             poses = []
             for cell in (s.start, s.goal):
                 ok = [th for th in rng.uniform(-math.pi, math.pi, 24)

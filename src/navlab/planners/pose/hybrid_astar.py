@@ -166,7 +166,8 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
                  goal_heading: Any = None, start_pose: Any = None, goal_pose: Any = None,
                  reverse_penalty: float = 2.0, direction_change_penalty: float = 2.0,
                  steering_penalty: float = 1.05, rotation_penalty: float = 1.0,
-                 check_step: float = 0.5, max_expansions: int | None = None) -> PlanResult:
+                 check_step: float = 0.5, weight: float = 1.0,
+                 max_expansions: int | None = None) -> PlanResult:
     """Hybrid A* from the start pose to the goal pose (see the module's notes).
 
     Parameters
@@ -194,6 +195,9 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
         Cells added per cusp, and per radian turned on the spot (``diff``).
     check_step : float
         The most any point of the footprint moves between two collision tests (cells).
+    weight : float
+        Heuristic weight ``>= 1`` (``f = g + weight h``): larger is faster and the
+        path may be longer.
     max_expansions : int, optional
         Expansions at most (or the budget's).
 
@@ -218,6 +222,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
          "direction_change_penalty": check_number("direction_change_penalty",
                                                   direction_change_penalty, strict=False),
          "rotation_penalty": check_number("rotation_penalty", rotation_penalty, strict=False)}
+    wh = check_number("weight", weight, low=1.0, strict=False)
     q = PoseQuery.build(problem, kinematics=kinematics, min_turn_radius=min_turn_radius,
                         footprint=footprint, headings=headings, start_heading=start_heading,
                         goal_heading=goal_heading, start_pose=start_pose,
@@ -241,7 +246,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
         "goal_heading": None if q.goal_heading_free else q.goal[2],
         "start_pose": list(q.start),
         "goal_pose": [q.goal[0], q.goal[1], None if q.goal_heading_free else q.goal[2]], **w,
-        "check_step": q.step}
+        "check_step": q.step, "weight": wh}
     notes = moves_note(problem, algorithm)
     if problem.grid.has_cost:
         notes += (f"{algorithm} plans by length; the map's cell costs are not in its "
@@ -366,7 +371,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
     best: dict[int, float] = {key(*start_up): 0.0}
     closed: set[int] = set()
     h0 = heuristic1(*start_up)
-    heap: list[tuple[float, int, int]] = [(h0, 0, 0)]
+    heap: list[tuple[float, int, int]] = [(wh * h0, 0, 0)]
     counter = 1
     expanded = generated = frontier = tried = 0
     status = PlanStatus.NO_PATH
@@ -390,7 +395,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
         closed.add(k)
         expanded += 1
         here = (x, y, th)
-        h_here = f - g
+        h_here = (f - g) / wh
         # analytic expansion, more often near the goal
         if expanded >= next_try:
             tried += 1
@@ -430,7 +435,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
             best[ck] = g2
             e = ends[j]
             nodes.append((float(e[0]), float(e[1]), float(e[2]), g2, i, prims[j], nd))
-            heapq.heappush(heap, (g2 + h2, counter, len(nodes) - 1))
+            heapq.heappush(heap, (g2 + wh * h2, counter, len(nodes) - 1))
             counter += 1
             generated += 1
     if status is PlanStatus.NO_PATH:
@@ -448,5 +453,6 @@ register(PlannerSpec(
              "headings": 72, "start_heading": None, "goal_heading": None,
              "start_pose": None, "goal_pose": None, "reverse_penalty": 2.0,
              "direction_change_penalty": 2.0, "steering_penalty": 1.05,
-             "rotation_penalty": 1.0, "check_step": 0.5, "max_expansions": None},
+             "rotation_penalty": 1.0, "check_step": 0.5, "weight": 1.0,
+             "max_expansions": None},
 ))
