@@ -26,13 +26,24 @@ Drawing conventions:
 * A tree or roadmap that a planner kept (``result.roadmap``, with ``record=True``) is
   drawn as thin grey segments under the path, in one line collection; a potential
   field's trail is drawn the same way, with a cross where it stalled.
+* An (x, y, theta) result (``result.poses``, e.g. ``hybrid-astar``) shows its robot:
+  the footprint's outline (``result.options["footprint"]``) at poses along the path,
+  faint, about one footprint length (at least 2 cells) apart along it, always at the
+  first and last pose and at every cusp, the start's outline green and the goal's red;
+  a heading arrow at the start and the goal; the parts driven forward solid in the
+  path colour, those in reverse dashed purple, a white diamond at each cusp. A point
+  footprint (``disc:0``) gets the arrows only. A pose search that found nothing still
+  shows the start's (and a goal with a heading's) footprint and arrow.
 """
 
 from __future__ import annotations
 
+import math
 import os
 import secrets
 from collections.abc import Sequence
+from dataclasses import dataclass
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
@@ -45,13 +56,14 @@ from matplotlib.collections import LineCollection
 from matplotlib.colors import ListedColormap, Normalize, to_rgba
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
-from matplotlib.patches import Patch
+from matplotlib.patches import FancyArrowPatch, Patch, Polygon
 from matplotlib.ticker import MaxNLocator
 from numpy.typing import ArrayLike, NDArray
 
 from navlab.core.errors import InvalidOption
 from navlab.core.grid import GridMap
 from navlab.core.result import PlanResult
+from navlab.geometry.footprint import Footprint
 from navlab.viz._layout import (
     DOCS_WIDTH_PX,
     MIN_TEXT_PT,
@@ -70,6 +82,8 @@ __all__ = [
     "draw_map",
     "draw_result",
     "expansion_image",
+    "outline_indices",
+    "outline_spacing",
     "plot_comparison",
     "plot_result",
     "save_figure",
@@ -97,6 +111,22 @@ _COST_CMAP = "YlOrBr"
 _COST_RANGE = (0.0, 0.28)
 #: Maps up to this many cells a side get a cell grid and path markers.
 _SMALL = 40
+#: (x, y, theta) results: the footprints' outlines, the reverse parts, the cusps.
+FOOTPRINT_COLOR = "#2f4a6b"
+REVERSE_COLOR = "#8e3ab0"
+CUSP_COLOR = "#ffffff"
+#: Opacity of the outlines along the path (face, edge) and of the start's and goal's.
+_FOOTPRINT_ALPHA = (0.07, 0.45)
+_END_FOOTPRINT_ALPHA = (0.22, 0.95)
+#: Outlines along the path are at least this far apart (cells), and at most this many.
+_MIN_OUTLINE_SPACING = 2.0
+_MAX_OUTLINES = 50
+#: Legend labels of the pose pictures.
+FORWARD_LABEL = "path, forward"
+REVERSE_LABEL = "path, reverse"
+CUSP_LABEL = "cusp (forward ⇄ reverse)"
+FOOTPRINT_LABEL = "footprint (start, goal bold)"
+HEADING_LABEL = "heading at start, goal"
 
 
 # --------------------------------------------------------------------- helpers
@@ -142,7 +172,197 @@ def _result_points(results: Sequence[PlanResult]) -> list[Any]:
         stall = (r.stats or {}).get("stall_at")
         if stall is not None:
             pts.append(stall)
+        parts = _pose_parts(r)
+        if parts is not None and parts.footprint is not None:
+            # the outlines drawn stay in view (a car's nose reaches past its pose point)
+            pts += [parts.footprint.outline(q) for q in parts.outline_poses()]
     return pts
+
+
+# --------------------------------------------------------------------- poses
+@dataclass(frozen=True)
+class _PoseParts:
+    """What a picture draws of an (x, y, theta) result.
+
+    ``footprint`` is ``None`` for a point (``disc:0``); ``poses`` and ``directions``
+    are empty when nothing was found (the start and goal poses then come from the
+    options; the goal's is ``None`` when it takes any heading).
+    """
+
+    footprint: Footprint | None
+    poses: NDArray[np.float64]
+    directions: NDArray[np.int8]
+    cusps: tuple[int, ...]
+    start: NDArray[np.float64] | None
+    goal: NDArray[np.float64] | None
+    outlines: tuple[int, ...]
+
+    def outline_poses(self) -> list[NDArray[np.float64]]:
+        """The poses whose footprint is drawn (start and goal included)."""
+        return [pose for pose, _ in self.outline_roles()]
+
+    def outline_roles(self) -> list[tuple[NDArray[np.float64], str]]:
+        """The poses whose footprint is drawn, each with ``"start"``, ``"goal"`` or ``""``."""
+        if len(self.poses):
+            last = len(self.poses) - 1
+            return [(self.poses[i], "start" if i == 0 else "goal" if i == last else "")
+                    for i in self.outlines]
+        return [(p, role) for p, role in ((self.start, "start"), (self.goal, "goal"))
+                if p is not None]
+
+    def runs(self) -> list[tuple[int, int, int]]:
+        """``(first, last, direction)`` of each part driven one way (cusps shared)."""
+        n = len(self.poses)
+        if n < 2:
+            return []
+        ends = [0, *self.cusps, n - 1]
+        return [(a, b, int(self.directions[b])) for a, b in pairwise(ends) if b > a]
+
+
+def _option_pose(value: Any) -> NDArray[np.float64] | None:
+    try:
+        x, y, th = value
+        if th is None:
+            return None
+        return np.array([float(x), float(y), float(th)])
+    except (TypeError, ValueError):
+        return None
+
+
+def outline_spacing(footprint: Footprint, arc_length: float = 0.0) -> float:
+    """How far apart (cells, along the path) the footprints along a path are drawn.
+
+    The footprint's length (its extent along the robot's ``x``; a disc's diameter), at
+    least 2 cells, and at least ``arc_length / 50`` so a long path gets about 50.
+    """
+    if footprint.is_disc:
+        extent = 2.0 * footprint.radius
+    else:
+        extent = float(np.ptp(footprint.vertices[:, 0]))
+    return max(extent, _MIN_OUTLINE_SPACING, arc_length / _MAX_OUTLINES)
+
+
+def outline_indices(poses: ArrayLike, cusps: Sequence[int], footprint: Footprint) -> list[int]:
+    """Indices of the poses whose footprint a picture draws.
+
+    The first and last pose and every cusp; between two of these, the part of the
+    path is cut into ``k = max(1, round(L / spacing))`` equal lengths (``L`` its
+    length, ``spacing`` from :func:`outline_spacing` for the whole path's length) and
+    the pose nearest each cut is drawn too. Length here is how far the footprint
+    moves: the step's length, or its turn times the footprint's circumscribed radius
+    when that is more (a turn on the spot).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> line = np.stack([np.arange(0, 12.5, 0.5), np.zeros(25), np.zeros(25)], axis=1)
+    >>> outline_indices(line, [], Footprint.parse("rect:3,1"))  # 12 cells, 3 apart
+    [0, 6, 12, 18, 24]
+    >>> outline_indices(line, [10], Footprint.parse("rect:3,1"))  # 5 cells, then 7
+    [0, 5, 10, 17, 24]
+    """
+    p = np.asarray(poses, dtype=np.float64)
+    n = len(p)
+    if n == 0:
+        return []
+    step = np.hypot(*np.diff(p[:, :2], axis=0).T)
+    if not footprint.is_disc and n > 1:
+        turn = np.abs(np.angle(np.exp(1j * np.diff(p[:, 2]))))
+        step = np.maximum(step, turn * footprint.circumscribed_radius)
+    s = np.concatenate([[0.0], np.cumsum(step)])
+    spacing = outline_spacing(footprint, float(s[-1]))
+    ends = sorted({0, n - 1, *(int(c) for c in cusps if 0 <= c < n)})
+    out = set(ends)
+    for a, b in pairwise(ends):
+        length = float(s[b] - s[a])
+        k = max(1, round(length / spacing))
+        for j in range(1, k):
+            target = s[a] + length * j / k
+            out.add(a + int(np.argmin(np.abs(s[a:b + 1] - target))))
+    return sorted(out)
+
+
+def _pose_parts(result: PlanResult) -> _PoseParts | None:
+    """The footprint, poses and cusps of an (x, y, theta) result; ``None`` for others."""
+    opts = result.options or {}
+    if result.poses is None and "start_pose" not in opts:
+        return None
+    footprint: Footprint | None = None
+    spec = opts.get("footprint")
+    if spec is not None:
+        try:
+            footprint = Footprint.parse(spec)
+        except InvalidOption:
+            footprint = None
+    if footprint is not None and footprint.is_disc and footprint.radius <= 0:
+        footprint = None  # a point: headings only
+    if result.poses is not None and len(result.poses):
+        poses = np.asarray(result.poses, dtype=np.float64)
+        n = len(poses)
+        if result.directions is not None and len(result.directions) == n:
+            directions = np.asarray(result.directions, dtype=np.int8)
+        else:
+            directions = np.ones(n, dtype=np.int8)
+        cusps = tuple(int(c) for c in result.cusps if 0 < c < n - 1)
+        outlines = tuple(outline_indices(poses, cusps, footprint)) if footprint else ()
+        return _PoseParts(footprint, poses, directions, cusps, poses[0], poses[-1], outlines)
+    return _PoseParts(footprint, np.zeros((0, 3)), np.zeros(0, dtype=np.int8), (),
+                      _option_pose(opts.get("start_pose")), _option_pose(opts.get("goal_pose")),
+                      ())
+
+
+def _heading_length(parts: _PoseParts, view: View) -> float:
+    """Length (cells) of a heading arrow: past the footprint's nose, visible on the view."""
+    nose = 0.0
+    if parts.footprint is not None:
+        fp = parts.footprint
+        nose = fp.radius if fp.is_disc else float(max(fp.vertices[:, 0].max(), 0.0))
+    return max(nose + 0.06 * max(view.width, view.height), 0.08 * max(view.width, view.height))
+
+
+def _draw_poses(ax: Axes, parts: _PoseParts, view: View, *, path_color: str, found: bool,
+                show_footprints: bool = True) -> None:
+    """Footprints, forward and reverse parts, cusps and heading arrows of a pose result."""
+    small = _is_small(view)
+    if show_footprints and parts.footprint is not None:
+        fp = parts.footprint
+        for pose, end in parts.outline_roles():
+            if not end:
+                face, edge, lw, gid = (to_rgba(FOOTPRINT_COLOR, _FOOTPRINT_ALPHA[0]),
+                                       to_rgba(FOOTPRINT_COLOR, _FOOTPRINT_ALPHA[1]), 0.8,
+                                       "footprint")
+            else:
+                color = START_COLOR if end == "start" else GOAL_COLOR
+                face, edge, lw, gid = (to_rgba(color, _END_FOOTPRINT_ALPHA[0]),
+                                       to_rgba(color, _END_FOOTPRINT_ALPHA[1]), 1.6,
+                                       f"footprint {end}")
+            ax.add_patch(Polygon(fp.outline(pose), closed=True, facecolor=face, edgecolor=edge,
+                                 linewidth=lw, zorder=2.6 if end else 2.5, gid=gid))
+    if found and len(parts.poses) > 1:
+        xy = parts.poses[:, :2]
+        for a, b, direction in parts.runs():
+            forward = direction >= 0
+            ax.plot(xy[a:b + 1, 0], xy[a:b + 1, 1],
+                    color=path_color if forward else REVERSE_COLOR,
+                    linewidth=2.5 if small else 1.8,
+                    linestyle="solid" if forward else "dashed",
+                    solid_capstyle="round", solid_joinstyle="round", dash_capstyle="butt",
+                    zorder=3, label=FORWARD_LABEL if forward else REVERSE_LABEL)
+        if parts.cusps:
+            c = xy[list(parts.cusps)]
+            ax.plot(c[:, 0], c[:, 1], linestyle="none", marker="D", markersize=6.5,
+                    color=CUSP_COLOR, markeredgecolor="black", markeredgewidth=1.0, zorder=3.6,
+                    label=CUSP_LABEL)
+    length = _heading_length(parts, view)
+    for end_pose, color, gid in ((parts.start, START_COLOR, "heading start"),
+                                 (parts.goal, GOAL_COLOR, "heading goal")):
+        if end_pose is None:
+            continue
+        x, y, th = (float(v) for v in end_pose)
+        tip = (x + length * math.cos(th), y - length * math.sin(th))  # y down the rows
+        ax.add_patch(FancyArrowPatch((x, y), tip, arrowstyle="-|>", mutation_scale=14,
+                                     linewidth=2.0, color=color, shrinkA=0, shrinkB=0,
+                                     zorder=4.5, gid=gid, path_effects=None))
 
 
 def _expansion_colors(alpha_blend: bool) -> NDArray[np.float64]:
@@ -197,6 +417,10 @@ def _order_count(result: PlanResult) -> int:
 def _default_title(result: PlanResult) -> str:
     expanded = _order_count(result)
     stats = result.stats or {}
+    if result.found and result.poses is not None:
+        k = len(result.cusps)
+        return (f"{result.algorithm}: cost {result.cost:.2f}, {k} cusp{'' if k == 1 else 's'}, "
+                f"{expanded} expanded")
     if not result.path_is_cells or "samples" in stats:
         extra = ""
         if "samples" in stats and "roadmap_nodes" in stats:
@@ -334,7 +558,8 @@ def _cost_shown(grid: GridMap, view: View) -> bool:
 
 
 def _legend_handles(grid: GridMap, results: Sequence[PlanResult], view: View, *,
-                    show_cost: bool = True, show_roadmap: bool = True) -> list[Artist]:
+                    show_cost: bool = True, show_roadmap: bool = True,
+                    show_footprints: bool = True) -> list[Artist]:
     """Legend entries for what the panels show."""
     handles: list[Artist] = [Patch(color=OBSTACLE_COLOR, label="obstacle")]
     mask = np.zeros(grid.shape, dtype=bool)
@@ -357,8 +582,26 @@ def _legend_handles(grid: GridMap, results: Sequence[PlanResult], view: View, *,
         handles.append(Line2D([], [], ls="none", marker="X", markersize=8, color=GOAL_COLOR,
                               markeredgecolor="black", markeredgewidth=0.6,
                               label="local minimum"))
-    if any(r.found for r in results):
+    parts = [(r, _pose_parts(r)) for r in results]
+    posed = [(r, q) for r, q in parts if q is not None]
+    if show_footprints and any(q.footprint is not None and q.outline_poses() for _, q in posed):
+        handles.append(Patch(facecolor=to_rgba(FOOTPRINT_COLOR, 0.15),
+                             edgecolor=to_rgba(FOOTPRINT_COLOR, 0.8), linewidth=0.8,
+                             label=FOOTPRINT_LABEL))
+    if any(r.found and q is None for r, q in parts):
         handles.append(Line2D([], [], color=PATH_COLOR, lw=2.0, label="path"))
+    runs = [d for r, q in posed if r.found for _, _, d in q.runs()]
+    if any(d >= 0 for d in runs):
+        handles.append(Line2D([], [], color=PATH_COLOR, lw=2.0, label=FORWARD_LABEL))
+    if any(d < 0 for d in runs):
+        handles.append(Line2D([], [], color=REVERSE_COLOR, lw=2.0, ls="dashed",
+                              label=REVERSE_LABEL))
+    if any(r.found and q.cusps for r, q in posed):
+        handles.append(Line2D([], [], ls="none", marker="D", markersize=6, color=CUSP_COLOR,
+                              markeredgecolor="black", markeredgewidth=1.0, label=CUSP_LABEL))
+    if any(q.start is not None or q.goal is not None for _, q in posed):
+        handles.append(Line2D([], [], ls="none", marker=r"$\rightarrow$", markersize=12,
+                              color=FOOTPRINT_COLOR, markeredgewidth=0, label=HEADING_LABEL))
     handles += [
         Line2D([], [], ls="none", marker="o", markersize=7, color=START_COLOR,
                markeredgecolor="black", markeredgewidth=0.8, label="start"),
@@ -429,6 +672,7 @@ def draw_result(
     path_color: str = PATH_COLOR,
     show_roadmap: bool = True,
     view: str | View = "known",
+    show_footprints: bool = True,
 ) -> Axes:
     """Draw a map with one plan result on it.
 
@@ -444,15 +688,20 @@ def draw_result(
     show_expanded : bool, default True
         Shade expanded cells by expansion order (light = early, dark = late).
     title : str, optional
-        Panel title; default like ``"astar: cost 23.56, 18 steps, 140 expanded"`` or
+        Panel title; default like ``"astar: cost 23.56, 18 steps, 140 expanded"``,
+        ``"hybrid-astar: cost 17.02, 2 cusps, 8 expanded"`` or
         ``"bfs: no path, 96 expanded"``.
     path_color : color, default :data:`PATH_COLOR`
-        Colour of the path line.
+        Colour of the path line (of the parts driven forward, for poses).
     show_roadmap : bool, default True
         Draw the tree, roadmap or trail the result kept (``result.roadmap``).
     view : {"known", "full", "path"} or View, default "known"
         The part of the map to frame (:func:`navlab.viz.view.view_box`); the start,
         goal and path are always in view.
+    show_footprints : bool, default True
+        For an (x, y, theta) result, draw the footprint's outline along the path
+        (:func:`outline_indices`), at the start and at the goal; its heading arrows,
+        the reverse parts (dashed) and the cusps are drawn either way.
 
     Returns
     -------
@@ -497,7 +746,11 @@ def draw_result(
                 color=GOAL_COLOR, markeredgecolor="black", markeredgewidth=0.6, zorder=5,
                 label="local minimum")
     path = _as_points(result.path, "path")
-    if result.found and len(path):
+    parts = _pose_parts(result)
+    if parts is not None:
+        _draw_poses(ax, parts, v, path_color=path_color, found=result.found,
+                    show_footprints=show_footprints)
+    elif result.found and len(path):
         ax.plot(
             path[:, 0],
             path[:, 1],
@@ -573,10 +826,12 @@ def plot_result(
         The part of the map to frame (:mod:`navlab.viz.view`).
     legend : bool, default True
         A legend below the panel: obstacles, unknown cells (and what they were
-        planned as), cell costs, tree or roadmap, path, start, goal.
+        planned as), cell costs, tree or roadmap, path, start, goal; for an (x, y,
+        theta) result the footprint, the parts driven forward and in reverse, the
+        cusps and the heading arrows, those drawn.
     **kw
         Passed to :func:`draw_result` (``show_expanded``, ``title``, ``path_color``,
-        ``show_roadmap``).
+        ``show_roadmap``, ``show_footprints``).
 
     Returns
     -------
@@ -621,10 +876,11 @@ def plot_result(
     fit_titles(fig)
     if legend:
         handles = _legend_handles(grid, [result], v,
-                                  show_roadmap=kw.get("show_roadmap", True))
+                                  show_roadmap=kw.get("show_roadmap", True),
+                                  show_footprints=kw.get("show_footprints", True))
         if "path_color" in kw:
             for h in handles:
-                if h.get_label() == "path" and isinstance(h, Line2D):
+                if h.get_label() in ("path", FORWARD_LABEL) and isinstance(h, Line2D):
                     h.set_color(kw["path_color"])
         fit_legend(fig, handles, fontsize=font_pt(fig), max_ncols=4, grow=grow)
     if path is not None:
@@ -737,6 +993,13 @@ def plot_comparison(
     if legend:
         fit_legend(fig, _legend_handles(grid, results, v), fontsize=font_pt(fig), max_ncols=6,
                    grow=grow)
+    engine = fig.get_layout_engine()
+    if engine is not None and any(_pose_parts(r) is not None for r in results):
+        # the constrained layout of equal-aspect panels over a legend of three rows
+        # settles in its second pass: one here, so the one a save (or a draw) runs
+        # keeps the legend off the x labels and the suptitle off the panels' titles.
+        # (Pictures without poses are left as they were.)
+        engine.execute(fig)
     if path is not None:
         save_figure(fig, path)
     return fig
