@@ -356,7 +356,7 @@ def _is_pose(algorithm: str) -> bool:
 
 
 #: the (x, y, theta) planners (family "pose"); a test checks it against the registry
-POSE_PLANNERS = ("hybrid-astar",)
+POSE_PLANNERS = ("hybrid-astar", "lattice")
 
 
 def _plan_pose(map_file: Path, start: str, goal: str, algorithm: str, pose: dict[str, Any],

@@ -135,6 +135,7 @@ BUILTIN: dict[str, tuple[str, ...]] = {
     "navlab.planners.roadmap.voronoi": ("voronoi",),
     "navlab.planners.fields.potential": ("potential-field", "navigation-function"),
     "navlab.planners.pose.hybrid_astar": ("hybrid-astar",),
+    "navlab.planners.pose.lattice": ("lattice",),
 }
 _BUILTIN = tuple(BUILTIN)
 _MODULE_OF = {name: module for module, names in BUILTIN.items() for name in names}
