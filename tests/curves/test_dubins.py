@@ -96,3 +96,13 @@ def test_bad_poses_and_radii_get_one_line():
         dubins((0, 0, math.nan), (1, 0, 0), 1.0)
     with pytest.raises(InvalidOption, match="step"):
         dubins((0, 0, 0), (1, 0, 0), 1.0).sample(0)
+
+
+def test_a_quarter_circle_is_not_lost_to_rounding():
+    # the tangent words at the edge of existing: a square root of -1e-16 (the lattice's
+    # primitives end exactly on such poses)
+    for r in (1.0, 3.0, 4.0, 7.5):
+        assert dubins_length((0, 0, 0), (r, r, math.pi / 2), r) == pytest.approx(
+            math.pi / 2 * r, rel=1e-12)
+        assert dubins_length((0, 0, 0), (r, -r, -math.pi / 2), r) == pytest.approx(
+            math.pi / 2 * r, rel=1e-12)

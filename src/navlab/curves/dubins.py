@@ -36,6 +36,8 @@ __all__ = ["WORDS", "Curve", "dubins", "dubins_length", "dubins_lengths"]
 WORDS = ("LSL", "RSR", "LSR", "RSL", "RLR", "LRL")
 
 _TAU = 2.0 * math.pi
+#: how far below zero a square (or beyond 1 a cosine) may fall by rounding alone
+_EPS = 1e-10
 
 
 @njit(cache=True)
@@ -55,41 +57,47 @@ def _word_k(k: int, a: float, b: float, d: float) -> tuple[bool, float, float, f
     cab = math.cos(a - b)
     if k == 0:      # LSL
         p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sa - sb)
-        if p2 < 0:
+        if p2 < -_EPS:
             return False, 0.0, 0.0, 0.0
+        p2 = max(p2, 0.0)   # a tangent word at the edge of existing (a quarter circle)
         th = math.atan2(cb - ca, d + sa - sb)
         return True, _mod(th - a), math.sqrt(p2), _mod(b - th)
     if k == 1:      # RSR
         p2 = 2.0 + d * d - 2.0 * cab + 2.0 * d * (sb - sa)
-        if p2 < 0:
+        if p2 < -_EPS:
             return False, 0.0, 0.0, 0.0
+        p2 = max(p2, 0.0)   # a tangent word at the edge of existing (a quarter circle)
         th = math.atan2(ca - cb, d - sa + sb)
         return True, _mod(a - th), math.sqrt(p2), _mod(th - b)
     if k == 2:      # LSR
         p2 = -2.0 + d * d + 2.0 * cab + 2.0 * d * (sa + sb)
-        if p2 < 0:
+        if p2 < -_EPS:
             return False, 0.0, 0.0, 0.0
+        p2 = max(p2, 0.0)   # a tangent word at the edge of existing (a quarter circle)
         p = math.sqrt(p2)
         th = math.atan2(-ca - cb, d + sa + sb) - math.atan2(-2.0, p)
         return True, _mod(th - a), p, _mod(th - b)
     if k == 3:      # RSL
         p2 = -2.0 + d * d + 2.0 * cab - 2.0 * d * (sa + sb)
-        if p2 < 0:
+        if p2 < -_EPS:
             return False, 0.0, 0.0, 0.0
+        p2 = max(p2, 0.0)   # a tangent word at the edge of existing (a quarter circle)
         p = math.sqrt(p2)
         th = math.atan2(ca + cb, d - sa - sb) - math.atan2(2.0, p)
         return True, _mod(a - th), p, _mod(b - th)
     if k == 4:      # RLR
         c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sa - sb)) / 8.0
-        if abs(c) > 1.0:
+        if abs(c) > 1.0 + _EPS:
             return False, 0.0, 0.0, 0.0
+        c = min(max(c, -1.0), 1.0)
         p = _mod(_TAU - math.acos(c))
         t = _mod(a - math.atan2(ca - cb, d - sa + sb) + p / 2.0)
         return True, t, p, _mod(a - b - t + p)
     # LRL
     c = (6.0 - d * d + 2.0 * cab + 2.0 * d * (sb - sa)) / 8.0
-    if abs(c) > 1.0:
+    if abs(c) > 1.0 + _EPS:
         return False, 0.0, 0.0, 0.0
+    c = min(max(c, -1.0), 1.0)
     p = _mod(_TAU - math.acos(c))
     t = _mod(-a - math.atan2(ca - cb, d + sa - sb) + p / 2.0)
     return True, t, p, _mod(b - a - t + p)
