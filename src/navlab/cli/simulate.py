@@ -149,13 +149,15 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
     updates the map, and the navigator re-plans. Exit 0 when the robot reached the
     goal (in every trial), 1 when it did not, 2 on bad input.
     """
-    from navlab.sim.scenario import builtin_names, load_scenario
+    from navlab.sim.scenario import builtin_names
 
     if list_:
-        for name in builtin_names():
-            s = load_scenario(name)
-            first = s.description.split(". ")[0].rstrip(".")
-            _echo(f"{name:<14} {first}.")
+        from navlab.sim.scenario import car_builtin_names, load_any
+
+        for name in sorted((*builtin_names(), *car_builtin_names())):
+            sc = load_any(name)
+            first = sc.description.split(". ")[0].rstrip(".")
+            _echo(f"{name:<16} {first}.")
         return EXIT_OK
     if list_controllers:
         from navlab.local import registry
@@ -173,7 +175,18 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
         check_output(flag, path)
     if time_limit is not None and not (math.isfinite(time_limit) and time_limit > 0):
         raise InvalidOption(f"--time-limit must be a number of seconds > 0, got {time_limit}")
-    scen = load_scenario(scenario)
+    from navlab.sim.car import CarScenario
+    from navlab.sim.scenario import load_any
+
+    loaded = load_any(scenario)
+    if isinstance(loaded, CarScenario):
+        return _simulate_car(loaded, controller=controller, planner=planner,
+                             time_limit=time_limit, json_out=json_out, plot=plot,
+                             trajectory=trajectory, others={
+                                 "--compare": compare, "--gif": gif,
+                                 "--param": params or None, "--replanner": replanner,
+                                 "--trials": None if trials == 1 else trials})
+    scen = loaded
     if compare is not None:
         for flag, given in (("--controller", controller), ("--gif", gif),
                             ("--trajectory", trajectory), ("--param", params or None)):
@@ -372,3 +385,51 @@ def _compare(scen: Any, names: str, *, planner: str | None, replanner: str | Non
             _echo(f"picture: {plot}")
     # 0 only when every trial of every controller reached the goal (as the help says)
     return EXIT_OK if all(r.success for _, runs in results for r in runs) else EXIT_NO_PATH
+
+
+def _simulate_car(scen: Any, *, controller: str | None, planner: str | None,
+                  time_limit: float | None, json_out: bool, plot: Path | None,
+                  trajectory: Path | None, others: dict[str, Any]) -> int:
+    """``navlab simulate`` of a car's scenario (:mod:`navlab.sim.car`)."""
+    from navlab.sim.car import drive_car
+
+    for flag, value in others.items():
+        if value is not None:
+            raise InvalidOption(f"{flag} does not apply to a car's scenario yet (one run, "
+                                "its planner and tracker)")
+    if planner is not None and planner != "hybrid-astar":
+        raise InvalidOption(f"--planner {planner}: a car plans with hybrid-astar")
+    scen = scen.with_overrides(controller=controller, time_limit=time_limit)
+    run = drive_car(scen)
+    if plot is not None:
+        from navlab.viz.car import plot_car_run
+
+        with writing("--plot", plot):
+            plot_car_run(scen, run, plot)
+    if trajectory is not None:
+        from navlab.io._common import atomic_write
+
+        rows = ["t,x,y,theta,v,steer"] + [",".join(f"{v:.6g}" for v in r)
+                                           for r in run.trajectory.tolist()]
+        with writing("--trajectory", trajectory):
+            atomic_write({trajectory: ("\n".join(rows) + "\n").encode()})
+    if json_out:
+        _echo(json.dumps(run.to_dict()))
+    else:
+        car = scen.robot
+        _echo(f"{scen.name}: car {car.length:g} x {car.width:g} m (turning radius "
+              f"{car.min_turn_radius:.2f} m), hybrid-astar + {scen.controller}")
+        _echo(f"  {run.reason} after {run.time_s:.1f} s, {run.length_m:.2f} m driven, "
+              f"{run.cusps_driven} cusp{'s' if run.cusps_driven != 1 else ''}, "
+              f"{run.collisions} collisions, {run.replans} re-plans")
+        _echo(f"  final pose {run.position_error_m * 100:.1f} cm and "
+              f"{run.heading_error_deg:.1f} deg from the goal's; body's least clearance "
+              + ("-" if not math.isfinite(run.min_clearance_m)
+                 else f"{run.min_clearance_m * 100:.1f} cm"))
+        _echo(f"  planning {', '.join(f'{m:.0f}' for m in run.plan_ms)} ms")
+        for e in run.events:
+            if e["kind"] in ("collision", "replan"):
+                _echo(f"  {e['t']:.2f} s {e['kind']}: {e['note']}")
+        if plot is not None:
+            _echo(f"picture: {plot}")
+    return EXIT_OK if run.success else EXIT_NO_PATH

@@ -97,7 +97,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
@@ -110,6 +110,9 @@ from navlab.sim.agents import BEHAVIOURS, ReactiveDisc
 from navlab.sim.agents import DEFAULTS as BEHAVIOUR_DEFAULTS
 from navlab.sim.sensor import Bumper, RangeScanner
 from navlab.sim.world import MODES, MovingDisc, Shape, World, rasterize
+
+if TYPE_CHECKING:  # pragma: no cover
+    from navlab.sim.car import CarScenario
 
 __all__ = [
     "REPLANNERS",
@@ -135,7 +138,8 @@ TEMPORAL_PLANNERS = ("sipp",)
 REPLANNERS = ("scratch", "dstar-lite", "lpastar")
 
 _TOP = ("name", "description", "map", "world", "robot", "start", "heading_deg", "goal",
-        "goal_tolerance", "sensor", "perception", "planner", "controller", "sim", "robots")
+        "goal_tolerance", "sensor", "perception", "planner", "controller", "sim", "robots",
+        "goal_heading_deg", "heading_tolerance_deg")
 
 
 @dataclass(frozen=True)
@@ -512,6 +516,16 @@ def _room(doc: _Doc, d: dict[str, Any]) -> GridMap:
 
 def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | None = None
                    ) -> Scenario:
+    """Parse and check a round robot's scenario (:func:`parse_any` reads cars too)."""
+    s = parse_any(text, path, base=base)
+    if not isinstance(s, Scenario):
+        raise MapFormatError(str(path), "robot.kind: car: a car's scenario; read it with "
+                             "navlab.sim.scenario.parse_any (navlab simulate does)")
+    return s
+
+
+def parse_any(text: str, path: str | Path = "<string>", *, base: Path | None = None
+              ) -> Scenario | CarScenario:
     r"""Parse and check a scenario's YAML text.
 
     Raises
@@ -567,10 +581,19 @@ def parse_scenario(text: str, path: str | Path = "<string>", *, base: Path | Non
     moving = tuple(_field(doc, f"world.moving[{i}]", _moving, it)
                    for i, it in enumerate(moving_items))
 
+    if isinstance(top.get("robot"), dict) and top["robot"].get("kind") == "car":
+        from navlab.sim.car import parse_car
+
+        return parse_car(doc, top, known, shapes, moving, path)
+    for key in ("goal_heading_deg", "heading_tolerance_deg"):
+        if key in top:
+            raise doc.error(key, "goes with a car (robot: {kind: car, ...}): a round robot "
+                                 "reaches its goal facing any way")
     robot_keys = ("kind", *(k for k in RobotSpec.__dataclass_fields__ if k != "kind"))
     r = _field(doc, "robot", _mapping, top.get("robot"), robot_keys)
     if "kind" in r and r["kind"] not in KINDS:
-        raise doc.error("robot.kind", f"must be one of {', '.join(KINDS)}, got {r['kind']!r}")
+        raise doc.error("robot.kind", f"must be one of {', '.join((*KINDS, 'car'))}, "
+                        f"got {r['kind']!r}")
     for k, v in r.items():
         if k != "kind":
             _field(doc, f"robot.{k}", _num, v, "", lo=-math.inf)
@@ -781,8 +804,40 @@ def _check_endpoints(doc: _Doc, s: Scenario, prefix: str = "") -> None:
 
 # ------------------------------------------------------------------ loading
 def builtin_path(name: str) -> Path:
-    """The file of a built-in scenario."""
-    return Path(str(resources.files("navlab") / "data" / "scenarios" / f"{name}.yaml"))
+    """The file of a built-in scenario (a round robot's, or a car's)."""
+    folder = Path(str(resources.files("navlab") / "data" / "scenarios"))
+    if name in car_builtin_names():
+        return folder / "cars" / f"{name}.yaml"
+    return folder / f"{name}.yaml"
+
+
+def car_builtin_names() -> list[str]:
+    """The built-in car scenarios, sorted (``navlab simulate`` runs them too).
+
+    Examples
+    --------
+    >>> car_builtin_names()
+    ['garage', 'narrow-turn', 'parallel-parking']
+    """
+    folder = Path(str(resources.files("navlab") / "data" / "scenarios" / "cars"))
+    return sorted(p.stem for p in folder.glob("*.yaml"))
+
+
+def load_any(source: str | Path) -> Scenario | CarScenario:
+    """A built-in scenario (a round robot's or a car's) by name, or a scenario file."""
+    text_source = str(source)
+    name = text_source.removeprefix("builtin:")
+    if name in car_builtin_names() and not Path(text_source).is_file():
+        p = builtin_path(name)
+        return parse_any(p.read_text(encoding="utf-8"), f"builtin:{name}", base=p.parent)
+    if Path(text_source).is_file():
+        p = Path(text_source)
+        try:
+            text = p.read_text(encoding="utf-8")
+        except (OSError, UnicodeDecodeError) as e:
+            raise MapFormatError(p, f"cannot read: {e}") from None
+        return parse_any(text, p)
+    return load_scenario(source)
 
 
 def builtin_names() -> list[str]:
@@ -814,10 +869,11 @@ def load_scenario(source: str | Path) -> Scenario:
         return parse_scenario(p.read_text(encoding="utf-8"), f"builtin:{name}", base=p.parent)
     p = Path(text_source)
     if not p.exists():
+        every = sorted((*builtin_names(), *car_builtin_names()))
         message = (f"{text_source}: no such scenario file or built-in scenario; "
-                   f"built-in: {', '.join(builtin_names())}")
+                   f"built-in: {', '.join(every)}")
         if "/" not in name and "\\" not in name:  # a name, not a file's path
-            message = with_suggestion(message, name, builtin_names())
+            message = with_suggestion(message, name, every)
         raise InvalidOption(message)
     try:
         text = p.read_text(encoding="utf-8")
