@@ -156,6 +156,11 @@ def test_simulate_runs_a_car_from_the_command_line(capsys, tmp_path):
     out = capsys.readouterr().out
     d = json.loads(out)
     assert code == 0 and d["success"] and d["robot"] == "car" and d["collisions"] == 0
+    from jsonschema import Draft202012Validator
+
+    from navlab import schemas
+
+    Draft202012Validator(schemas.schema("simulate")["$defs"]["car"]).validate(d)
     assert png.stat().st_size > 10_000
     rows = np.loadtxt(csv, delimiter=",", skiprows=1)
     assert rows.shape[1] == 6 and rows[-1, 0] == pytest.approx(d["time_s"])

@@ -1,13 +1,10 @@
-r"""A car-like robot: the kinematic bicycle, with a rectangular footprint.
+"""A car-like robot: the kinematic bicycle, with a rectangular footprint.
 
 The pose is the middle of the rear axle, ``(x, y, theta)`` in the world frame (metres,
 ``y`` up, heading counter-clockwise from ``+x``). With speed ``v`` (negative in
-reverse) and steering angle ``delta``, the kinematic bicycle (Rajamani 2012, ch. 2)
-
-.. math:: \dot x = v \cos\theta, \quad \dot y = v \sin\theta, \quad
-          \dot\theta = \frac{v}{L} \tan\delta
-
-drives an arc of radius ``L / tan(delta)`` (``L`` the wheelbase); held for a period
+reverse) and steering angle ``delta``, the kinematic bicycle (Rajamani 2012, ch. 2),
+``x' = v cos(theta)``, ``y' = v sin(theta)``, ``theta' = v tan(delta) / L``, drives an
+arc of radius ``L / tan(delta)`` (``L`` the wheelbase); held for a period
 it is integrated in closed form (the unicycle's arc with ``omega = v tan(delta) / L``,
 :func:`navlab.robot.model.integrate`). The least turning radius is
 ``L / tan(max_steer)``. Speed changes at most ``max_accel`` per second and the
