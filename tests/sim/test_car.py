@@ -41,9 +41,9 @@ def test_limits_hold_speed_accel_and_steering_rate():
     v, st = CAR.limits(CarState(0, 0, 0, v=-0.3, steer=CAR.max_steer), -9.0, 9.0, 1.0)
     assert v == -CAR.max_reverse_speed and st == pytest.approx(CAR.max_steer)
     assert CAR.min_turn_radius == pytest.approx(0.65 / math.tan(math.radians(35)))
-    with pytest.raises(InvalidOption, match="robot.width must be a number > 0"):
+    with pytest.raises(InvalidOption, match=r"robot\.width must be a number > 0"):
         CarSpec(width=0)
-    with pytest.raises(InvalidOption, match="rear_overhang 1.2 must be shorter"):
+    with pytest.raises(InvalidOption, match=r"rear_overhang 1\.2 must be shorter"):
         CarSpec(rear_overhang=1.2)
 
 
@@ -170,3 +170,23 @@ def test_simulate_runs_a_car_from_the_command_line(capsys, tmp_path):
     code = main(["simulate", "--list"])
     listing = capsys.readouterr().out
     assert all(n in listing for n in ("parallel-parking", "garage", "narrow-turn", "u-trap"))
+
+
+def test_pictures_of_a_car_run(tmp_path):
+    from PIL import Image
+
+    from navlab.viz.car import animate_car_run, plot_car_run
+
+    scen = load_any("narrow-turn")
+    run = drive_car(scen)
+    fig = plot_car_run(scen, run, tmp_path / "turn.png")
+    labels = [t.get_text() for t in fig.legends[0].get_texts()]
+    assert {"obstacle", "plan, forward", "driven (rear axle)", "body along the drive",
+            "start", "goal pose"} <= set(labels)
+    ax = fig.axes[0]
+    assert ax.get_xlabel() == "x (m)" and ax.get_ylabel() == "y (m)"
+    gif = animate_car_run(scen, run, tmp_path / "turn.gif", max_frames=12)
+    with Image.open(gif) as im:
+        assert im.n_frames == 12
+    with pytest.raises(InvalidOption, match=r"use a \.gif file name"):
+        animate_car_run(scen, run, tmp_path / "turn.png")

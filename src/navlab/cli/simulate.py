@@ -181,9 +181,9 @@ def simulate(scenario: str | None, list_: bool, controller: str | None, planner:
     loaded = load_any(scenario)
     if isinstance(loaded, CarScenario):
         return _simulate_car(loaded, controller=controller, planner=planner,
-                             time_limit=time_limit, json_out=json_out, plot=plot,
+                             time_limit=time_limit, json_out=json_out, plot=plot, gif=gif,
                              trajectory=trajectory, others={
-                                 "--compare": compare, "--gif": gif,
+                                 "--compare": compare,
                                  "--param": params or None, "--replanner": replanner,
                                  "--trials": None if trials == 1 else trials})
     scen = loaded
@@ -389,7 +389,7 @@ def _compare(scen: Any, names: str, *, planner: str | None, replanner: str | Non
 
 def _simulate_car(scen: Any, *, controller: str | None, planner: str | None,
                   time_limit: float | None, json_out: bool, plot: Path | None,
-                  trajectory: Path | None, others: dict[str, Any]) -> int:
+                  gif: Path | None, trajectory: Path | None, others: dict[str, Any]) -> int:
     """``navlab simulate`` of a car's scenario (:mod:`navlab.sim.car`)."""
     from navlab.sim.car import drive_car
 
@@ -406,6 +406,11 @@ def _simulate_car(scen: Any, *, controller: str | None, planner: str | None,
 
         with writing("--plot", plot):
             plot_car_run(scen, run, plot)
+    if gif is not None:
+        from navlab.viz.car import animate_car_run
+
+        with writing("--gif", gif):
+            animate_car_run(scen, run, gif)
     if trajectory is not None:
         from navlab.io._common import atomic_write
 
@@ -432,4 +437,6 @@ def _simulate_car(scen: Any, *, controller: str | None, planner: str | None,
                 _echo(f"  {e['t']:.2f} s {e['kind']}: {e['note']}")
         if plot is not None:
             _echo(f"picture: {plot}")
+        if gif is not None:
+            _echo(f"animation: {gif}")
     return EXIT_OK if run.success else EXIT_NO_PATH

@@ -3,13 +3,15 @@
 :func:`plot_car_run` draws the scenario's true world in metres, the planned path of the
 rear axle (solid forward, dashed where it reverses, cusps marked), the path the car
 drove, the body's outline at intervals and at every cusp, the start and the goal, and
-a legend below.
+a legend below. :func:`animate_car_run` makes a GIF of the same picture with the body
+driving along (its trail so far, the time and the speed in the title).
 """
 
 from __future__ import annotations
 
 import math
 import os
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,7 +21,7 @@ from matplotlib.patches import Patch, Polygon
 
 from navlab.viz._layout import fit_legend, fit_titles, font_pt
 
-__all__ = ["plot_car_run"]
+__all__ = ["animate_car_run", "plot_car_run"]
 
 _FORWARD = "#1f77b4"
 _REVERSE = "#8e44ad"
@@ -28,8 +30,12 @@ _BODY = "#555555"
 
 
 def plot_car_run(scen: Any, run: Any, path: str | os.PathLike[str] | None = None, *,
-                 width: float = 8.0, dpi: float = 100) -> Figure:
-    """The car's run over its world (see the module notes)."""
+                 width: float = 8.0, dpi: float = 100, bodies: bool = True) -> Figure:
+    """The car's run over its world (see the module notes).
+
+    ``bodies=False`` leaves the body's outlines along the drive out (the animation
+    draws one that moves).
+    """
     from navlab.viz.plot import save_figure
 
     world = scen.world()
@@ -65,8 +71,11 @@ def plot_car_run(scen: Any, run: Any, path: str | os.PathLike[str] | None = None
             handles.append(Line2D([], [], ls="", marker="D", mfc="white", mec="black",
                                   label="cusp"))
     tr = run.trajectory
-    ax.plot(tr[:, 1], tr[:, 2], color=_DRIVEN, lw=1.0, zorder=4)
-    handles.append(Line2D([], [], color=_DRIVEN, lw=1.0, label="driven (rear axle)"))
+    if bodies:
+        ax.plot(tr[:, 1], tr[:, 2], color=_DRIVEN, lw=1.0, zorder=4)
+        handles.append(Line2D([], [], color=_DRIVEN, lw=1.0, label="driven (rear axle)"))
+    else:
+        handles.append(Line2D([], [], color="black", lw=1.4, label="driven so far"))
     # the body every ~ its length along the drive, at every stop, and at the end
     s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(tr[:, 1:3], axis=0).T))])
     marks = [0]
@@ -75,10 +84,14 @@ def plot_car_run(scen: Any, run: Any, path: str | os.PathLike[str] | None = None
         if s[i] - s[marks[-1]] >= car.length or stop:
             marks.append(i)
     marks.append(len(tr) - 1)
-    for i in sorted(set(marks)):
-        ax.add_patch(Polygon(body.outline((tr[i, 1], tr[i, 2], tr[i, 3]), y_down=False),
-                             closed=True, fill=False, ec=_BODY, lw=0.7, alpha=0.6, zorder=4))
-    handles.append(Patch(facecolor="none", edgecolor=_BODY, label="body along the drive"))
+    if bodies:
+        for i in sorted(set(marks)):
+            ax.add_patch(Polygon(body.outline((tr[i, 1], tr[i, 2], tr[i, 3]), y_down=False),
+                                 closed=True, fill=False, ec=_BODY, lw=0.7, alpha=0.6,
+                                 zorder=4))
+        handles.append(Patch(facecolor="none", edgecolor=_BODY, label="body along the drive"))
+    else:
+        handles.append(Patch(facecolor=_BODY, alpha=0.5, edgecolor="black", label="the car"))
     for pose, color, label in (((scen.start[0], scen.start[1], scen.heading), "tab:green",
                                 "start"),
                                ((scen.goal[0], scen.goal[1], scen.goal_heading), "tab:red",
@@ -109,3 +122,46 @@ def plot_car_run(scen: Any, run: Any, path: str | os.PathLike[str] | None = None
     if path is not None:
         save_figure(fig, path)
     return fig
+
+
+def animate_car_run(scen: Any, run: Any, path: str | os.PathLike[str], *, fps: float = 10.0,
+                    max_frames: int = 120, width: float = 6.4, dpi: float = 100) -> Path:
+    """Write a GIF of the car's run, at most ``max_frames`` frames (atomically)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from PIL import Image
+
+    from navlab.core.errors import InvalidOption
+
+    target = Path(path)
+    if target.suffix.lower() != ".gif":
+        raise InvalidOption(f"--gif {target}: use a .gif file name")
+    fig = plot_car_run(scen, run, width=width, dpi=dpi, bodies=False)
+    ax = fig.axes[0]
+    tr = run.trajectory
+    frames = np.unique(np.linspace(0, len(tr) - 1, min(max_frames, len(tr))).astype(int))
+    body = scen.robot.footprint
+    car = Polygon(body.outline((tr[0, 1], tr[0, 2], tr[0, 3]), y_down=False), closed=True,
+                  fc=_BODY, alpha=0.5, ec="black", lw=1.2, zorder=9)
+    ax.add_patch(car)
+    (trail,) = ax.plot([], [], color="black", lw=1.4, zorder=9)
+    canvas = FigureCanvasAgg(fig)
+    images = []
+    for i, k in enumerate(frames):
+        car.set_xy(body.outline((tr[k, 1], tr[k, 2], tr[k, 3]), y_down=False))
+        trail.set_data(tr[:k + 1, 1], tr[:k + 1, 2])
+        ax.set_title(f"{scen.name}: t = {tr[k, 0]:5.1f} s, v = {tr[k, 4]:+.2f} m/s, steering "
+                     f"{math.degrees(tr[k, 5]):+.0f} deg", fontsize=font_pt(ax))
+        canvas.draw()
+        images.append(Image.fromarray(np.asarray(canvas.buffer_rgba())[..., :3].copy()))
+        if i == 0:
+            fig.set_layout_engine("none")   # the first frame's layout holds for all
+    target.parent.mkdir(parents=True, exist_ok=True)
+    tmp = target.with_name(f".{target.stem}.tmp.gif")
+    try:
+        images[0].save(tmp, save_all=True, append_images=images[1:],
+                       duration=round(1000 / fps), loop=0)
+        os.replace(tmp, target)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    return target
