@@ -112,14 +112,14 @@ def movingai_problems(names: list[str], queries: int, seed: int) -> list[dict]:
         grid = load_map(path)
         scen = read_scenarios(DATA / f"{name}.map.scen")
         occ = grid.occupancy
-        # lines whose ends are joined where the car's half width fits (the 2D bound), from
-        # the middle buckets (the longest ones cross the whole map through doors a car of
-        # this size rarely passes)
+        # lines whose ends are joined through room for the car (the longest ones cross the
+        # whole map through doors a car of this size cannot pass), from the middle buckets
         from scipy import ndimage
 
         from navlab.cspace.clearance import clearance_cells
 
-        wide = clearance_cells(grid, edge_is_wall=True) > fp.inscribed_radius + 0.5
+        # where the car can turn round on the spot's worth of room: its circumscribed disc
+        wide = clearance_cells(grid, edge_is_wall=True) > fp.circumscribed_radius + 0.5
         labels, _ = ndimage.label(wide, structure=np.ones((3, 3)))
         top = max(s.bucket for s in scen)
         picked = 0
