@@ -11,9 +11,10 @@ turning no tighter than 1 m:
   parked cars against the kerb; from the lane into the slot.
 * ``garage``: a 0.9 m wide garage; the car backs into it.
 * ``narrow-turn``: an L-shaped corridor 1.2 m wide; round the corner.
-* two MovingAI maps (``den312d``, ``Berlin_0_256``) read as 0.25 m per cell (the car
-  4 x 2 cells, radius 4 cells), three of their scenario lines each (the longest
-  buckets) with headings drawn from a seeded generator among those the car fits.
+* two MovingAI maps (``brc000d``, ``Berlin_0_256``) read as 0.25 m per cell (the car
+  4 x 2 cells, radius 4 cells), ``--queries`` scenario lines each (default 1) from the
+  middle buckets whose ends are joined with room for the car's circumscribed disc,
+  with headings drawn from a seeded generator among those the car fits.
 
 Planners: navlab's ``hybrid-astar`` (``car``: forward and reverse, and ``car-forward``)
 and OMPL's ``RRTstar`` and ``BITstar`` in ``ReedsSheppStateSpace`` (against ``car``) and
@@ -232,7 +233,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--budgets", default="0.5,2", help="seconds, comma-separated")
     ap.add_argument("--seeds", type=int, default=3)
-    ap.add_argument("--maps", default="den312d,Berlin_0_256")
+    ap.add_argument("--maps", default="brc000d,Berlin_0_256")
     ap.add_argument("--queries", type=int, default=1, help="per MovingAI map")
     ap.add_argument("--no-ompl", action="store_true")
     ap.add_argument("--out", default=str(HERE / "results"))
