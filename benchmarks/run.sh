@@ -6,6 +6,8 @@
 #                                                                   #   python-motion-planning 2.x
 #   bash benchmarks/run.sh moving [--variants N] [--families a,b]   # moving obstacles: every
 #                                                                   #   controller vs IR-SIM's rvo
+#   bash benchmarks/run.sh nonholonomic [--budgets 0.5,2]           # a car: Hybrid A* vs OMPL's
+#                                                                   #   RRT* and BIT* (SE(2))
 # (re-planning and value iteration: benchmarks/run_replan.sh, whose peer needs its own venv)
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
@@ -25,6 +27,10 @@ fi
 if [ "${1:-}" = "local" ]; then
     shift
     exec "$venv/bin/python" "$here/bench_local.py" "$@"
+fi
+if [ "${1:-}" = "nonholonomic" ]; then
+    shift
+    exec "$venv/bin/python" "$here/bench_nonholonomic.py" "$@"
 fi
 if [ "${1:-}" = "continuous" ]; then
     shift
