@@ -142,6 +142,63 @@ def _cost(q: PoseQuery, motions: list[Motion], last_dir: float, w: dict[str, flo
     return c, d
 
 
+def _directions(motions: list[Motion], first: float) -> list[float]:
+    """The direction driven just before each motion (``first`` before the first)."""
+    out, d = [], first
+    for kappa, s in motions:
+        out.append(d)
+        if not math.isnan(kappa) and s != 0.0:
+            d = 1.0 if s > 0 else -1.0
+    return out
+
+
+def _shortcut(q: PoseQuery, w: dict[str, float], start: tuple[float, float, float],
+              motions: list[Motion], rho: float, tries: int = 200) -> list[Motion]:
+    """The path smoothed by shortcuts.
+
+    A stretch of motions between two of its poses is replaced by the obstacle-free
+    curve between them (Reeds-Shepp, Dubins, or turn-drive-turn) when that costs less
+    and is collision-free. Every curve is driven at the least radius, so the curvature
+    bound holds, and is tested as any motion is, so the clearance does; the poses at
+    the stretch's ends are kept.
+    """
+    ends = [start]
+    for m in motions:
+        p = motion_poses(ends[-1], [m], q.step, rho)
+        ends.append(ends[-1] if len(p) == 0 else (float(p[-1, 0]), float(p[-1, 1]),
+                                                  float(p[-1, 2])))
+    before = _directions(motions, 0.0)
+    out: list[Motion] = []
+    i, n = 0, len(motions)
+    while i < n:
+        # spans of 2, 4, 8, ... motions: the one whose shortcut saves most, of those
+        # that are free (a longer span is tried while the last one was free)
+        best: tuple[float, int, list[Motion]] | None = None
+        span = 2
+        while i + 1 < n and tries > 0:
+            j = min(n, i + span)
+            tries -= 1
+            cand = _curve_motions(q, ends[i], ends[j], w, before[i])
+            if not cand:
+                break
+            saving = _cost(q, motions[i:j], before[i], w)[0] - _cost(q, cand, before[i], w)[0]
+            if saving > 1e-9:
+                if not q.samples_free(motion_poses(ends[i], cand, q.step, rho)):
+                    break
+                if best is None or saving > best[0]:
+                    best = (saving, j, cand)
+            if j == n:
+                break
+            span *= 2
+        if best is None:
+            out.append(motions[i])
+            i += 1
+        else:
+            out.extend(best[2])
+            i = best[1]
+    return out
+
+
 def _lower_bounds(q: PoseQuery) -> tuple[NDArray[np.float64], Any]:
     """The 2D distance field to the goal (cells) and the curve-length function."""
     from navlab.cspace.clearance import clearance_cells
@@ -166,7 +223,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
                  goal_heading: Any = None, start_pose: Any = None, goal_pose: Any = None,
                  reverse_penalty: float = 2.0, direction_change_penalty: float = 2.0,
                  steering_penalty: float = 1.05, rotation_penalty: float = 1.0,
-                 check_step: float = 0.5, weight: float = 1.0,
+                 check_step: float = 0.5, weight: float = 1.0, smooth: bool = True,
                  max_expansions: int | None = None) -> PlanResult:
     """Hybrid A* from the start pose to the goal pose (see the module's notes).
 
@@ -198,6 +255,10 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
     weight : float
         Heuristic weight ``>= 1`` (``f = g + weight h``): larger is faster and the
         path may be longer.
+    smooth : bool
+        Shorten the path found by shortcuts: a stretch of it replaced by the curve
+        between its end poses when that costs less and is free (the curvature bound and
+        the clearance kept; :func:`_shortcut`).
     max_expansions : int, optional
         Expansions at most (or the budget's).
 
@@ -246,7 +307,7 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
         "goal_heading": None if q.goal_heading_free else q.goal[2],
         "start_pose": list(q.start),
         "goal_pose": [q.goal[0], q.goal[1], None if q.goal_heading_free else q.goal[2]], **w,
-        "check_step": q.step, "weight": wh}
+        "check_step": q.step, "weight": wh, "smooth": bool(smooth)}
     notes = moves_note(problem, algorithm)
     if problem.grid.has_cost:
         notes += (f"{algorithm} plans by length; the map's cell costs are not in its "
@@ -296,6 +357,8 @@ def hybrid_astar(problem: Problem, *, budget: Budget | None = None, record: bool
                 i = nodes[i][4]
             chain.reverse()
             motions: list[Motion] = [nodes[i][5] for i in chain[1:]] + list(tail or [])
+            if smooth and len(motions) > 1:
+                motions = _shortcut(q, w, start_up, motions, rho)
             pose = start_up
             poses_up.append(np.array([start_up]))
             dirs.append(np.zeros(1, dtype=np.int8))
@@ -453,6 +516,6 @@ register(PlannerSpec(
              "headings": 72, "start_heading": None, "goal_heading": None,
              "start_pose": None, "goal_pose": None, "reverse_penalty": 2.0,
              "direction_change_penalty": 2.0, "steering_penalty": 1.05,
-             "rotation_penalty": 1.0, "check_step": 0.5, "weight": 1.0,
+             "rotation_penalty": 1.0, "check_step": 0.5, "weight": 1.0, "smooth": True,
              "max_expansions": None},
 ))
