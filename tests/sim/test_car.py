@@ -190,3 +190,15 @@ def test_pictures_of_a_car_run(tmp_path):
         assert im.n_frames == 12
     with pytest.raises(InvalidOption, match=r"use a \.gif file name"):
         animate_car_run(scen, run, tmp_path / "turn.png")
+
+
+def test_following_the_trajectory_in_time_arrives_when_it_says():
+    from dataclasses import replace
+
+    scen = replace(load_any("narrow-turn"), follow="trajectory")
+    run = drive_car(scen)
+    assert run.success and run.collisions == 0 and len(run.trajectory_s) == 1
+    # the plan timed under the car's limits says when it arrives; the car keeps to it
+    assert run.time_s == pytest.approx(run.trajectory_s[0], rel=0.1)
+    path_run = drive_car(load_any("narrow-turn"))
+    assert path_run.follow == "path" and path_run.trajectory_s == []

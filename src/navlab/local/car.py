@@ -18,7 +18,10 @@ goal) no harder than ``max_accel``, and once stopped there takes the next.
   does not allow for: it hands reverse segments to pure pursuit.
 
 Both clamp the angle to the car's ``max_steer``; the car's own limits then apply
-(:meth:`navlab.robot.car.CarSpec.limits`).
+(:meth:`navlab.robot.car.CarSpec.limits`). Given the poses' times and speeds (a
+trajectory, :func:`navlab.path.trajectory.time_parameterize`), the tracker follows it
+in time: the speed is the reference's at the time plus ``lag_gain`` times the distance
+the car is behind it (never faster than the stop at the segment's end allows).
 """
 
 from __future__ import annotations
@@ -86,6 +89,11 @@ class CarTracker:
     lookahead: float = 0.0
     gain: float = 2.0
     end_tolerance: float = 0.04
+    #: the time of each pose (a trajectory, :mod:`navlab.path.trajectory`): the speed
+    #: then follows the trajectory's, corrected by the car's lag behind its reference
+    times: NDArray[np.float64] | None = None
+    speeds: NDArray[np.float64] | None = None
+    lag_gain: float = 1.0
 
     def __post_init__(self) -> None:
         if self.name not in CAR_CONTROLLERS:
@@ -97,6 +105,9 @@ class CarTracker:
         self.i = self.segs[0][0]          # progress: the nearest pose index on it
         if self.lookahead <= 0:
             self.lookahead = max(0.25, 0.6 * self.car.min_turn_radius)
+        # arc length along the poses (the reference's progress, for a trajectory)
+        self._s = np.concatenate([[0.0], np.cumsum(np.hypot(*np.diff(self.poses[:, :2],
+                                                                     axis=0).T))])
 
     @property
     def done(self) -> bool:
@@ -121,8 +132,9 @@ class CarTracker:
         self.i = max(self.i, self.i + j)
         return a, b, d
 
-    def command(self, state: CarState, dt: float) -> tuple[float, float]:
-        """The speed (signed) and steering angle for the next period."""
+    def command(self, state: CarState, dt: float, t: float | None = None
+                ) -> tuple[float, float]:
+        """The speed (signed) and steering angle for the next period (at time ``t``)."""
         car = self.car
         while not self.done:
             _a, b, d = self._advance(state)
@@ -154,7 +166,14 @@ class CarTracker:
                 + 0.02)
         if passed and to_end <= 2 * self.end_tolerance:
             v = 0.0
-        v = min(v, self._steering_cap(state, b, d))
+        if self.times is not None and self.speeds is not None and t is not None:
+            # time-indexed: the reference's speed, plus the lag behind where it is
+            k = int(np.searchsorted(self.times, t + dt, side="right")) - 1
+            k = min(max(k, 0), len(self.times) - 1)
+            lag = float(self._s[k] - self._s[self.i])
+            v = min(v, max(0.0, abs(float(self.speeds[k])) + self.lag_gain * lag))
+        else:
+            v = min(v, self._steering_cap(state, b, d))
         steer = self._pursuit(state, b, d) if self.name == "pure-pursuit" \
             else self._stanley(state, b, d)
         return d * v, max(-car.max_steer, min(car.max_steer, steer))

@@ -71,6 +71,9 @@ class CarScenario:
     time_limit: float = 60.0
     replan_error: float = 0.3
     plan_time_limit: float = 10.0
+    #: ``path`` (the tracker sets its own speed) or ``trajectory`` (it follows the
+    #: plan timed under the car's limits: :mod:`navlab.path.trajectory`)
+    follow: str = "path"
 
     def world(self) -> World:
         """The world this scenario describes."""
@@ -126,8 +129,11 @@ def parse_car(doc: Any, top: dict[str, Any], known: GridMap, shapes: dict[str, A
     opts = pd.get("options") or {}
     if not isinstance(opts, dict):
         raise doc.error("planner.options", "must be a mapping of planner options")
-    cd = sc._field(doc, "controller", sc._mapping, top.get("controller"), ("name",))
+    cd = sc._field(doc, "controller", sc._mapping, top.get("controller"), ("name", "follow"))
     cname = cd.get("name", "pure-pursuit")
+    follow = cd.get("follow", "path")
+    if follow not in ("path", "trajectory"):
+        raise doc.error("controller.follow", f"must be path or trajectory, got {follow!r}")
     if cname not in CAR_CONTROLLERS:
         raise doc.error("controller.name", f"must be one of {', '.join(CAR_CONTROLLERS)} for a "
                                            f"car, got {cname!r}")
@@ -138,7 +144,7 @@ def parse_car(doc: Any, top: dict[str, Any], known: GridMap, shapes: dict[str, A
         description=str(top.get("description") or "").strip(), known=known,
         add=shapes["add"], remove=shapes["remove"], moving=tuple(moving), robot=car,
         start=(start[0], start[1]), heading=heading, goal=(goal[0], goal[1]), goal_heading=gh,
-        goal_tolerance=tol, heading_tolerance=htol, controller=cname,
+        goal_tolerance=tol, heading_tolerance=htol, controller=cname, follow=follow,
         margin=sc._field(doc, "planner.margin", sc._num, pd.get("margin", 0.05), "", lo=0),
         turn_margin=sc._field(doc, "planner.turn_margin", sc._num, pd.get("turn_margin", 0.1),
                               "", lo=0),
@@ -188,6 +194,8 @@ class CarRun:
     directions: NDArray[np.int8] | None
     footprint: str
     min_turn_radius_m: float
+    follow: str = "path"
+    trajectory_s: list[float] = field(default_factory=list)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready."""
@@ -206,6 +214,8 @@ class CarRun:
             "events": self.events,
             "poses_xy": None if self.poses is None else np.round(self.poses, 6).tolist(),
             "directions": None if self.directions is None else self.directions.tolist(),
+            "follow": self.follow,
+            "trajectory_s": [round(v, 6) for v in self.trajectory_s],
         }
 
 
@@ -326,6 +336,7 @@ def drive_car(scen: CarScenario, *, progress: Any = None) -> CarRun:
     dirs: NDArray[np.int8] | None = None
     cusps_driven = 0
     last_dir = 0.0
+    trajectory_s: list[float] = []
 
     def plan(why: str) -> bool:
         nonlocal tracker, poses_m, dirs, replans
@@ -339,7 +350,21 @@ def drive_car(scen: CarScenario, *, progress: Any = None) -> CarRun:
         xy = f.to_world(r.poses[:, :2])
         poses_m = np.column_stack([xy, r.poses[:, 2]])
         dirs = np.asarray(r.directions, dtype=np.int8)
-        tracker = CarTracker(car, poses_m, dirs, scen.controller)
+        if scen.follow == "trajectory":
+            from navlab.path.trajectory import Limits, time_parameterize
+
+            lim = Limits(v_max=min(car.max_speed, car.max_reverse_speed or car.max_speed),
+                         a_max=car.max_accel, omega_max=1.0, a_lat_max=0.5)
+            traj = time_parameterize(poses_m, lim, directions=dirs)
+            sign = np.sign(traj.v)
+            nz = np.flatnonzero(sign)
+            nxt = np.minimum(np.searchsorted(nz, np.arange(len(sign))), len(nz) - 1)
+            tdirs = sign[nz[nxt]].astype(np.int8) if len(nz) else np.ones(len(sign), np.int8)
+            tracker = CarTracker(car, np.column_stack([traj.x, traj.y, traj.theta]), tdirs,
+                                 scen.controller, times=traj.t + t, speeds=traj.v)
+            trajectory_s.append(float(traj.duration_s))
+        else:
+            tracker = CarTracker(car, poses_m, dirs, scen.controller)
         return True
 
     if not plan("initial"):
@@ -364,7 +389,7 @@ def drive_car(scen: CarScenario, *, progress: Any = None) -> CarRun:
                 and not plan(f"more than {scen.replan_error:g} m off the path")):
             reason = "no path"
             break
-        v_cmd, steer_cmd = tracker.command(state, scen.dt)
+        v_cmd, steer_cmd = tracker.command(state, scen.dt, t)
         v, steer = car.limits(state, v_cmd, steer_cmd, scen.dt)
         hit = _contact(world, fp_cells, car, state, v, steer, scen.dt, t)
         if hit is not None:
@@ -403,4 +428,5 @@ def drive_car(scen: CarScenario, *, progress: Any = None) -> CarRun:
         final_pose=(state.x, state.y, state.theta), position_error_m=pos_err,
         heading_error_deg=math.degrees(head_err), min_clearance_m=min_clear, events=events,
         trajectory=np.array(traj), poses=poses_m, directions=dirs,
-        footprint=car.footprint.spec, min_turn_radius_m=car.min_turn_radius)
+        footprint=car.footprint.spec, min_turn_radius_m=car.min_turn_radius,
+        follow=scen.follow, trajectory_s=trajectory_s)
