@@ -9,19 +9,23 @@ the compiled kernels release the GIL), so one slow request never stalls the othe
 Every request is bounded (:class:`~navlab.web.service.Limits`): body size (413), grid
 size (413 naming ``grid``), search effort (a budget: a search cut off answers its
 ``expansion_limit`` or ``time_limit`` status, never a hung worker). Malformed JSON and
-wrong types answer 422 naming the field (FastAPI's validation); a value the library
-refuses (a start on an obstacle, an unknown planner) answers 422 naming the field too.
+wrong types answer 422 naming the field (FastAPI's validation; a NaN or an infinity
+given is echoed as text); a value the library refuses (a start on an obstacle, an
+unknown planner, a footprint that does not read) answers 422 naming the field too.
 The API never reads a path on the server's disk from the client: uploads are parsed in
 memory.
 """
 
 from __future__ import annotations
 
+import math
 import os
 from importlib import resources
 from typing import Annotated, Any, Literal
 
 from fastapi import FastAPI, File, Request, UploadFile
+from fastapi.encoders import jsonable_encoder
+from fastapi.exceptions import RequestValidationError
 from fastapi.responses import FileResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 from pydantic import BaseModel, ConfigDict, Field
@@ -57,7 +61,32 @@ class SearchOptions(_Strict):
     record: bool = True
 
 
-class PlanRequest(SearchOptions):
+Heading = Annotated[float, Field(strict=True, allow_inf_nan=False, ge=-1e6, le=1e6)]
+
+
+class PoseOptions(SearchOptions):
+    """The (x, y, theta) planners' options (``hybrid-astar``, ``lattice``; family ``pose``).
+
+    Headings in degrees, counter-clockwise as the map is drawn (0 faces the last
+    column, 90 the first row); lengths in cells. A grid planner ignores them (``plan``
+    says so in a note); a bad value is a 422 naming the field whatever the planner.
+    """
+
+    start_heading_deg: Heading | None = Field(
+        None, description="the start's heading (default: facing the goal)")
+    goal_heading_deg: Heading | None = Field(
+        None, description="the goal's heading (null: any heading)")
+    kinematics: Literal["car", "car-forward", "diff"] | None = Field(
+        None, description="car: forward and reverse; car-forward; diff: turns on the spot "
+        "(default car)")
+    min_turn_radius: Annotated[float, Field(strict=True, allow_inf_nan=False, ge=0.0)] | None = (
+        Field(None, description="the least turning radius, cells (null: the planner's auto)"))
+    footprint: Annotated[str, Field(min_length=1, max_length=1000)] | None = Field(
+        None, description="disc:R | rect:LENGTH,WIDTH[,X_OFFSET] | polygon:X1,Y1;X2,Y2;... "
+        "(cells, x forward, y left; default a point)")
+
+
+class PlanRequest(PoseOptions):
     """``POST /api/plan``."""
 
     grid: Annotated[list[str], Field(min_length=1)]
@@ -70,7 +99,7 @@ class PlanRequest(SearchOptions):
     safety_weight: Annotated[float, Field(ge=0.0, le=1e6)] | None = None
 
 
-class CompareRequest(SearchOptions):
+class CompareRequest(PoseOptions):
     """``POST /api/compare``."""
 
     grid: Annotated[list[str], Field(min_length=1)]
@@ -153,6 +182,13 @@ def create_app(limits: Limits | None = None, *, workers: int | None = None) -> A
                 "msg": f"request body of {size} bytes: at most {lim.max_body_bytes}"}]})
         return await call_next(request)
 
+    @app.exception_handler(RequestValidationError)
+    async def invalid_request(request: Request, exc: RequestValidationError) -> Any:
+        # FastAPI's own answer, but a NaN or an infinity given (JSON's extensions, which
+        # the parser reads) is echoed as text: the strict JSON encoder refuses them
+        return JSONResponse(status_code=422,
+                            content={"detail": _finite(jsonable_encoder(exc.errors()))})
+
     @app.exception_handler(FieldError)
     async def field_error(request: Request, exc: FieldError) -> Any:
         return JSONResponse(status_code=exc.status, content={"detail": [{
@@ -221,6 +257,17 @@ def create_app(limits: Limits | None = None, *, workers: int | None = None) -> A
         return asdict(lim)
 
     return app
+
+
+def _finite(value: Any) -> Any:
+    """``value`` with every non-finite float replaced by its text (``nan``, ``inf``)."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return str(value)
+    if isinstance(value, dict):
+        return {k: _finite(v) for k, v in value.items()}
+    if isinstance(value, list | tuple):
+        return [_finite(v) for v in value]
+    return value
 
 
 def _version() -> str:

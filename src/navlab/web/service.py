@@ -66,6 +66,11 @@ class Limits:
         Control steps per simulation request.
     session_idle_s : float
         Seconds after which an unused simulation is dropped.
+    max_turn_radius : float
+        Largest ``min_turn_radius`` of an (x, y, theta) plan, cells (the lattice builds
+        and keeps a control set per radius, its time growing with the radius squared).
+    max_footprint_corners : int
+        Corners of a ``polygon:`` footprint at most.
     """
 
     max_side: int = 512
@@ -77,6 +82,8 @@ class Limits:
     max_sessions: int = 16
     max_sim_steps: int = 100
     session_idle_s: float = 600.0
+    max_turn_radius: float = 50.0
+    max_footprint_corners: int = 64
 
 
 # ------------------------------------------------------------------ grids
@@ -166,7 +173,122 @@ def _result_dict(result: Any, include_order: bool) -> dict[str, Any]:
     d: dict[str, Any] = result.to_dict(include_order=include_order)
     if include_order:
         d.setdefault("expansion_order", [])
+    if "start_pose" in (d.get("options") or {}):
+        _add_pose_drawing(d)
     return d
+
+
+# ------------------------------------------------------------------ (x, y, theta)
+#: The request's fields for the (x, y, theta) planners (family ``pose``).
+POSE_FIELDS = ("start_heading_deg", "goal_heading_deg", "kinematics", "min_turn_radius",
+               "footprint")
+
+
+def _is_pose_planner(name: str) -> bool:
+    from navlab.planners import registry
+
+    try:
+        spec = registry.get(name)
+    except NavlabError as e:
+        raise FieldError("algorithm", str(e)) from None
+    return "start_pose" in spec.options
+
+
+def _footprint(text: str, limits: Limits) -> str:
+    """The footprint's text, checked (``footprint`` names the field), as the library writes it."""
+    from navlab.geometry.footprint import Footprint
+
+    try:
+        fp = Footprint.parse(text)
+    except NavlabError as e:
+        raise FieldError("footprint", str(e)) from None
+    if len(fp.vertices) > limits.max_footprint_corners:
+        raise FieldError("footprint", f"{len(fp.vertices)} corners: at most "
+                         f"{limits.max_footprint_corners}")
+    return fp.spec
+
+
+def _pose_options(req: dict[str, Any], start: tuple[int, int], goal: tuple[int, int],
+                  limits: Limits) -> dict[str, Any]:
+    """The pose planners' options from the request's fields (degrees -> radians, cells).
+
+    A start heading gives ``start_pose`` (none: the planner's default, facing the goal);
+    a goal heading gives ``goal_pose``, ``null`` any heading at the goal.
+    """
+    opts: dict[str, Any] = {}
+    sh, gh = req.get("start_heading_deg"), req.get("goal_heading_deg")
+    if sh is not None:
+        opts["start_pose"] = (float(start[0]), float(start[1]), math.radians(float(sh)))
+    opts["goal_pose"] = (float(goal[0]), float(goal[1]),
+                         None if gh is None else math.radians(float(gh)))
+    if req.get("kinematics") is not None:
+        opts["kinematics"] = req["kinematics"]
+    radius = req.get("min_turn_radius")
+    if radius is not None:
+        radius = float(radius)
+        if not math.isfinite(radius) or radius < 0:
+            raise FieldError("min_turn_radius", f"must be a number >= 0 (cells); got {radius}")
+        if radius > limits.max_turn_radius:
+            raise FieldError("min_turn_radius", f"{radius:g} cells: at most "
+                             f"{limits.max_turn_radius:g}")
+        if radius == 0 and (req.get("kinematics") or "car") != "diff":
+            raise FieldError("min_turn_radius", "0 is for kinematics diff only (turns on the "
+                             "spot); a car needs a radius > 0")
+        opts["min_turn_radius"] = radius
+    if req.get("footprint") is not None:
+        opts["footprint"] = _footprint(str(req["footprint"]), limits)
+    return opts
+
+
+def _with_pose_fields(req: dict[str, Any], algorithm: str | None, start: tuple[int, int],
+                      goal: tuple[int, int], limits: Limits) -> tuple[dict[str, Any], str | None]:
+    """The pose options to pass (checked whatever the planner), and a note for a grid planner.
+
+    ``algorithm`` ``None``: a comparison (the options go to every planner; those that
+    do not take them ignore them silently, as every option in a comparison).
+    """
+    given = [k for k in POSE_FIELDS if req.get(k) is not None]
+    if not given:
+        return {}, None
+    opts = _pose_options(req, start, goal, limits)
+    if algorithm is None or _is_pose_planner(algorithm):
+        return opts, None
+    from navlab.planners import registry
+
+    pose = [s.name for s in registry.specs() if "start_pose" in s.options]
+    return {}, (f"{algorithm} plans cells, not poses: {', '.join(given)} ignored (the "
+                f"(x, y, theta) planners take them: {', '.join(pose)})")
+
+
+def _add_pose_drawing(d: dict[str, Any]) -> None:
+    """What the page needs to draw an (x, y, theta) result, besides its poses.
+
+    ``footprint_shape``: the footprint once, in the robot's frame (cells, ``x`` forward,
+    ``y`` left): ``kind``, ``radius`` (a disc's), ``vertices`` (a polygon's,
+    counter-clockwise); ``outline_indices``: the poses whose outline the picture draws
+    (the first, the last, every cusp, about a footprint length apart between: the same
+    as ``navlab plan --plot``).
+    """
+    from navlab.geometry.footprint import Footprint
+
+    for k, empty in (("poses", []), ("directions", []), ("cusps", []),
+                     ("min_turn_radius", None), ("arc_length", None)):
+        if d.get(k) is None:
+            d[k] = empty
+    try:
+        fp = Footprint.parse(d["options"].get("footprint") or "disc:0")
+    except NavlabError:
+        d["footprint_shape"], d["outline_indices"] = None, []
+        return
+    d["footprint_shape"] = {"spec": fp.spec, "kind": fp.kind, "radius": fp.radius,
+                            "vertices": fp.vertices.tolist()}
+    if d["poses"]:
+        from navlab.viz.plot import outline_indices
+
+        cusps = [c for c in d["cusps"] if 0 < c < len(d["poses"]) - 1]
+        d["outline_indices"] = outline_indices(np.asarray(d["poses"]), cusps, fp)
+    else:
+        d["outline_indices"] = []
 
 
 def _run_option_error(fn: Any, *args: Any, **kw: Any) -> Any:
@@ -183,10 +305,20 @@ def _run_option_error(fn: Any, *args: Any, **kw: Any) -> Any:
         raise FieldError("goal", str(e)) from None
     except InvalidOption as e:
         msg = str(e)
-        field = next((k for k in (*_SEARCH_KEYS, "radius", "objective", "safety_weight",
-                                  "resolution", "max_expansions", "time_limit")
-                      if k in msg.split(":")[0] or msg.startswith(k)), "options")
+        head = msg.split(":")[0]
+        pose = next((f for k, f in _POSE_ERRORS if k in head or msg.startswith(k)), None)
+        field = pose or next((k for k in (*_SEARCH_KEYS, "radius", "objective",
+                                          "safety_weight", "resolution", "max_expansions",
+                                          "time_limit")
+                              if k in head or msg.startswith(k)), "options")
         raise FieldError(field, msg) from None
+
+
+#: The pose planners' option names in their errors, and the request field each names.
+_POSE_ERRORS = (("min_turn_radius", "min_turn_radius"), ("footprint", "footprint"),
+                ("kinematics", "kinematics"), ("start_pose", "start_heading_deg"),
+                ("start_heading", "start_heading_deg"), ("goal_pose", "goal_heading_deg"),
+                ("goal_heading", "goal_heading_deg"))
 
 
 # ------------------------------------------------------------------ planning
@@ -196,6 +328,15 @@ def plan_request(req: dict[str, Any], limits: Limits) -> dict[str, Any]:
     With ``radius`` > 0 (metres; the grid's ``resolution`` defaults to 0.1 m), the
     plan is the robot's (:func:`navlab.plan_robot`, ``objective``), and the answer adds
     ``cspace``: rows with ``#`` obstacles, ``+`` cells the radius rules out, ``.`` free.
+
+    For an (x, y, theta) planner (``hybrid-astar``, ``lattice``), ``start_heading_deg``,
+    ``goal_heading_deg`` (degrees counter-clockwise as drawn; a goal's ``None``: any
+    heading), ``kinematics``, ``min_turn_radius`` (cells) and ``footprint`` (text) are
+    its options; the answer has ``poses``, ``directions``, ``cusps``, the path's
+    ``min_turn_radius`` and ``arc_length``, the footprint once (``footprint_shape``) and
+    the poses to draw it at (``outline_indices``). A grid planner ignores them with a
+    note (as it ignores any option it does not take); bad values are a 422 naming the
+    field whatever the planner.
 
     Examples
     --------
@@ -214,6 +355,8 @@ def plan_request(req: dict[str, Any], limits: Limits) -> dict[str, Any]:
     record = bool(req.get("record", True))
     algo = req.get("algorithm") or "astar"
     opts = _options(req)
+    pose_opts, pose_note = _with_pose_fields(req, algo, start, goal, limits)
+    opts.update(pose_opts)
     budget = _budget(req, limits)
     if radius > 0 or req.get("objective") not in (None, "shortest"):
         from navlab.cspace import CSpace
@@ -233,9 +376,15 @@ def plan_request(req: dict[str, Any], limits: Limits) -> dict[str, Any]:
         cs[space.inflated.occupancy] = ord("+")
         cs[grid.occupancy] = ord("#")
         d["cspace"] = [bytes(r).decode("ascii") for r in cs]
-        return d
+        return _noted(d, pose_note)
     result = _run_option_error(plan, grid, start, goal, algo, record=record, **budget, **opts)
-    return _result_dict(result, record)
+    return _noted(_result_dict(result, record), pose_note)
+
+
+def _noted(d: dict[str, Any], note: str | None) -> dict[str, Any]:
+    if note:
+        d["notes"] = [*(d.get("notes") or []), note]
+    return d
 
 
 def compare_request(req: dict[str, Any], limits: Limits) -> dict[str, Any]:
@@ -262,8 +411,10 @@ def compare_request(req: dict[str, Any], limits: Limits) -> dict[str, Any]:
 
     b = Budget(max_expansions=budget["max_expansions"], time_limit=budget["time_limit"])
     record = bool(req.get("record", True))
+    opts = _options(req)
+    opts.update(_with_pose_fields(req, None, start, goal, limits)[0])
     results = _run_option_error(compare, grid, start, goal, names, budget=b, record=record,
-                                **_options(req))
+                                **opts)
     return {"start": list(start), "goal": list(goal), "width": grid.width,
             "height": grid.height, "results": [_result_dict(r, record) for r in results]}
 

@@ -1,6 +1,6 @@
 // The playground's page: draw a map, run navlab's planners on it through the API,
 // animate the search, compare planners, drive the simulated robot.
-import { Grid, Painter, moves } from "./grid.js";
+import { Grid, Painter, moves, parseFootprint } from "./grid.js";
 
 const $ = (id) => document.getElementById(id);
 const state = {
@@ -14,6 +14,7 @@ const state = {
   lastDrive: null,
   truth: null,
   planners: [],
+  dials: [],
   busy: false,
 };
 window.navlab = state;  // for the curious, and for the end-to-end tests
@@ -55,8 +56,96 @@ function problem() {
   return { grid: state.grid.rows(), start: state.grid.start, goal: state.grid.goal, ...options() };
 }
 
+// ------------------------------------------------------------------ (x, y, theta)
+// hybrid-astar and lattice (family "pose") take headings, a footprint, the kinematics
+// and a turning radius; the pose bar shows when one is chosen (to run or to compare).
+const isPose = (name) => (state.planners.find(p => p.name === name) || {}).family === "pose";
+const comparedPose = () => [...document.querySelectorAll("#compare-list input:checked")].some(i => isPose(i.value));
+const poseShown = () => !$("pose").hidden;
+
+function updatePoseBar() {
+  $("pose").hidden = !(isPose($("algorithm").value) || comparedPose());
+  $("goal-heading").disabled = $("goal-any").checked;
+  state.dials.forEach(d => d());
+  redraw();
+}
+
+const headingOf = (id) => { const v = $(id).value.trim(); return v === "" ? null : Number(v); };
+
+// The request's pose fields (degrees counter-clockwise as drawn; cells).
+function poseFields() {
+  const o = { kinematics: $("kinematics").value, footprint: $("footprint").value.trim() || "disc:0" };
+  const sh = headingOf("start-heading");
+  if (sh !== null) o.start_heading_deg = sh;
+  o.goal_heading_deg = $("goal-any").checked ? null : headingOf("goal-heading");
+  const r = $("turn-radius").value.trim();
+  if (r !== "") o.min_turn_radius = Number(r);
+  return o;
+}
+
+// What the painter draws of an (x, y, theta) result (null for a grid planner's).
+function poseLayer(r) {
+  if (!r || !r.options || !("start_pose" in r.options)) return null;
+  return { poses: r.poses || [], directions: r.directions || [], cusps: r.cusps || [],
+    shape: r.footprint_shape, outlines: r.outline_indices || [],
+    start: r.options.start_pose, goal: r.options.goal_pose };
+}
+
+// Before a plan: the start's and goal's footprints and headings as the inputs say.
+function posePreview() {
+  const g = state.grid, [sx, sy] = g.start, [gx, gy] = g.goal;
+  const rad = (d) => d * Math.PI / 180;
+  const sh = headingOf("start-heading");
+  const gh = $("goal-any").checked ? null : headingOf("goal-heading");
+  const facing = (gx === sx && gy === sy) ? 0 : Math.atan2(-(gy - sy), gx - sx);
+  return { shape: parseFootprint($("footprint").value), start: [sx, sy, sh === null ? facing : rad(sh)],
+    goal: [gx, gy, gh === null ? null : rad(gh)] };
+}
+
+// A small dial: click or drag to point a heading (5-degree steps), drawn from its input.
+function dial(canvasId, inputId) {
+  const c = $(canvasId), input = $(inputId), ctx = c.getContext("2d");
+  const paint = () => {
+    const w = c.width, r = w / 2 - 2, off = input.disabled;
+    ctx.clearRect(0, 0, w, w);
+    ctx.globalAlpha = off ? 0.35 : 1;
+    ctx.strokeStyle = "#888"; ctx.lineWidth = 1;
+    ctx.beginPath(); ctx.arc(w / 2, w / 2, r, 0, 2 * Math.PI); ctx.stroke();
+    const d = Number(input.value || 0) * Math.PI / 180;
+    ctx.strokeStyle = inputId === "start-heading" ? "#1a9e3a" : "#e41a1c"; ctx.lineWidth = 2.5;
+    ctx.beginPath(); ctx.moveTo(w / 2, w / 2); ctx.lineTo(w / 2 + r * Math.cos(d), w / 2 - r * Math.sin(d)); ctx.stroke();
+    ctx.globalAlpha = 1;
+  };
+  let down = false;
+  const set = (ev) => {
+    if (input.disabled) return;
+    const b = c.getBoundingClientRect();
+    const dx = ev.clientX - (b.left + b.width / 2), dy = ev.clientY - (b.top + b.height / 2);
+    if (dx === 0 && dy === 0) return;
+    const deg = Math.round(Math.atan2(-dy || 0, dx) * 180 / Math.PI / 5) * 5;  // (-180, 180]
+    input.value = String(deg === -180 ? 180 : deg);
+    input.dispatchEvent(new Event("input", { bubbles: true }));
+  };
+  c.addEventListener("pointerdown", ev => { down = true; c.setPointerCapture(ev.pointerId); set(ev); });
+  c.addEventListener("pointermove", ev => { if (down) set(ev); });
+  c.addEventListener("pointerup", () => { down = false; });
+  input.addEventListener("input", paint);
+  return paint;
+}
+
+// A changed pose input makes the shown pose plan stale: back to the preview.
+function poseInputChanged() {
+  if (state.layers.poses) { stopAnimation(); state.layers = {}; }
+  state.dials.forEach(d => d());
+  redraw();
+}
+
 // ------------------------------------------------------------------ drawing
-function redraw() { state.painter.draw(state.grid, state.layers); }
+function redraw() {
+  let layers = state.layers;
+  if (poseShown() && !layers.poses && !state.drive && isPose($("algorithm").value)) layers = { ...layers, posePreview: posePreview() };
+  state.painter.draw(state.grid, layers);
+}
 
 function setGrid(grid) {
   stopAnimation();
@@ -133,9 +222,11 @@ function showResults(results) {
 async function run() {
   stopDrive();
   stopAnimation();
-  const body = { ...problem(), algorithm: $("algorithm").value, record: true };
+  const algorithm = $("algorithm").value;
+  const body = { ...problem(), algorithm, record: true };
   const radius = Number($("radius").value);
-  if (radius > 0 || $("objective").value !== "shortest") {
+  if (isPose(algorithm)) Object.assign(body, poseFields());  // the footprint is the shape
+  else if (radius > 0 || $("objective").value !== "shortest") {
     body.radius = radius;
     body.resolution = Number($("resolution").value);
     body.objective = $("objective").value;
@@ -147,7 +238,8 @@ async function run() {
   state.lastCompare = null;
   $("panels").innerHTML = "";
   showResults([r]);
-  say(`${r.algorithm}: ${r.status.replace("_", " ")}` + (r.found ? `, cost ${fmt(r.cost, 4)}` : "") +
+  const cusps = r.found && r.poses ? `, ${r.cusps.length} cusp${r.cusps.length === 1 ? "" : "s"}` : "";
+  say(`${r.algorithm}: ${r.status.replace("_", " ")}` + (r.found ? `, cost ${fmt(r.cost, 4)}` : "") + cusps +
       (r.reason ? ` (${r.reason})` : "") + (r.notes && r.notes.length ? ` - ${r.notes.join("; ")}` : ""));
   animate(r);
 }
@@ -163,9 +255,10 @@ function animate(r) {
   const a = { k: 0, paused: false, timer: null, order, closed, open };
   state.anim = a;
   state.layers = { cspace: r.cspace, closed, open: withOpen ? open : null, closedTotal: order.length };
+  const poses = poseLayer(r);
   const finish = () => {
     while (a.k < order.length) stepOnce();
-    state.layers.path = r.path;
+    if (poses) state.layers.poses = poses; else state.layers.path = r.path;
     show();
   };
   const stepOnce = () => {
@@ -177,7 +270,7 @@ function animate(r) {
     a.k++;
   };
   const show = () => {
-    $("progress").textContent = `expanded ${a.k} / ${order.length}` + (withOpen ? `, open ${open.size}` : "") +
+    $("progress").textContent = (order.length || !r.expanded ? `expanded ${a.k} / ${order.length}` : `${r.expanded} expanded (no replay for ${r.algorithm})`) + (withOpen ? `, open ${open.size}` : "") +
       (a.k >= order.length ? (r.found ? " - path shown" : " - no path") : "");
     redraw();
   };
@@ -209,7 +302,9 @@ async function compare() {
   const chosen = [...document.querySelectorAll("#compare-list input:checked")].map(i => i.value);
   say("comparing ...");
   let d;
-  try { d = await api("/api/compare", { ...problem(), algorithms: chosen, record: true }); } catch (e) { say(e.message, true); return; }
+  const body = { ...problem(), algorithms: chosen, record: true };
+  if (chosen.some(isPose)) Object.assign(body, poseFields());  // the grid planners ignore them
+  try { d = await api("/api/compare", body); } catch (e) { say(e.message, true); return; }
   state.lastCompare = d;
   state.lastResult = null;
   showResults(d.results);
@@ -225,7 +320,8 @@ async function compare() {
     p.fit(g);
     const closed = new Map();
     (r.expansion_order || []).forEach(([x, y], i) => closed.set(y * g.width + x, i));
-    p.draw(g, { closed, closedTotal: closed.size, path: r.path });
+    const poses = poseLayer(r);
+    p.draw(g, { closed, closedTotal: closed.size, path: poses ? null : r.path, poses });
     div.appendChild(c);
     const cap = document.createElement("div");
     cap.textContent = `${r.algorithm}: ${r.found ? "cost " + fmt(r.cost, 3) : r.status}, ${r.expanded} expanded`;
@@ -358,6 +454,11 @@ async function init() {
   $("upload").addEventListener("change", e => { state.truth = null; if (e.target.files[0]) upload(e.target.files[0]); });
   $("drive-start").addEventListener("click", startDrive);
   $("drive-stop").addEventListener("click", stopDrive);
+  state.dials = [dial("start-dial", "start-heading"), dial("goal-dial", "goal-heading")];
+  for (const id of ["start-heading", "goal-heading", "goal-any", "footprint", "kinematics", "turn-radius"]) $(id).addEventListener("input", poseInputChanged);
+  $("goal-any").addEventListener("change", updatePoseBar);
+  $("algorithm").addEventListener("change", updatePoseBar);
+  $("compare-list").addEventListener("change", updatePoseBar);
   setGrid(state.grid);
   try {
     state.planners = await api("/api/planners");
@@ -395,6 +496,7 @@ async function init() {
       o.textContent = `${m.name} (${m.width}x${m.height})`;
       $("map-select").appendChild(o);
     }
+    updatePoseBar();
     document.body.dataset.ready = "1";
     say("ready");
   } catch (e) { say(e.message, true); }

@@ -6,7 +6,29 @@ export const COLORS = {
   closedLate: "#08519c", open: "#fdae6b", path: "#ff6a00", start: "#1a9e3a",
   goal: "#e41a1c", inflated: "#f2b8b8", grid: "#e2e2e2", robot: "#1f77b4",
   scan: "#17becf", plan: "#ff7f0e", known: "#8e44ad", trail: "#1f77b4",
+  footprint: "#2f4a6b", reverse: "#8e3ab0", cusp: "#ffffff",
 };
+
+// A footprint's text (disc:R, rect:LENGTH,WIDTH[,X_OFFSET], polygon:X1,Y1;X2,Y2;...) as
+// {kind, radius, vertices} in the robot's frame (cells, x forward, y left), as
+// navlab.geometry.footprint.Footprint reads it; null when it does not read. Only for
+// the preview before a plan: a plan's answer gives the server's own (footprint_shape).
+export function parseFootprint(text) {
+  const m = /^\s*(disc|rect|polygon)\s*:(.*)$/i.exec(text || "");
+  if (!m) return null;
+  const kind = m[1].toLowerCase(), body = m[2];
+  const nums = (t) => { const v = t.split(",").map(Number); return v.every(Number.isFinite) && t.trim() !== "" ? v : null; };
+  if (kind === "disc") { const v = nums(body); return v && v.length === 1 && v[0] >= 0 ? { kind, radius: v[0], vertices: [] } : null; }
+  if (kind === "rect") {
+    const v = nums(body);
+    if (!v || (v.length !== 2 && v.length !== 3) || !(v[0] > 0 && v[1] > 0)) return null;
+    const [l, w, off = 0] = v, a = l / 2, b = w / 2;
+    return { kind, radius: 0, vertices: [[off + a, -b], [off + a, b], [off - a, b], [off - a, -b]] };
+  }
+  const corners = body.split(";").filter(c => c.trim()).map(nums);
+  if (corners.length < 3 || corners.some(c => !c || c.length !== 2)) return null;
+  return { kind, radius: 0, vertices: corners };
+}
 
 export class Grid {
   constructor(width, height) {
@@ -87,8 +109,10 @@ export class Painter {
   }
 
   // layers: {cspace, closed (Map cell -> rank), open (Set), path, truth, robot, plan, scan,
-  //          known (Map cell -> 1/0: what the robot's map learned), trail}
+  //          known (Map cell -> 1/0: what the robot's map learned), trail,
+  //          poses: an (x, y, theta) result, see drawPoses; posePreview: {shape, start, goal}}
   draw(grid, layers = {}) {
+    this.drawn = { outlines: 0, forward: 0, reverse: 0, cusps: 0, arrows: 0 };
     const { ctx, size } = this;
     ctx.fillStyle = COLORS.free;
     ctx.fillRect(0, 0, this.canvas.width, this.canvas.height);
@@ -128,8 +152,11 @@ export class Painter {
       ctx.fillStyle = COLORS.scan;
       for (const [x, y] of layers.scan) ctx.fillRect((x + 0.5) * size - 1.5, (y + 0.5) * size - 1.5, 3, 3);
     }
+    const poses = layers.poses || layers.posePreview;
+    if (poses) this.drawPoses(poses);
     this.marker(grid.start, COLORS.start);
     this.marker(grid.goal, COLORS.goal);
+    if (poses) this.headings(poses);
     if (layers.robot) {
       const { x, y, theta, radius } = layers.robot;
       ctx.fillStyle = COLORS.robot; ctx.globalAlpha = 0.6;
@@ -148,6 +175,91 @@ export class Painter {
     ctx.beginPath();
     points.forEach(([x, y], i) => { const px = (x + 0.5) * size, py = (y + 0.5) * size; if (i) ctx.lineTo(px, py); else ctx.moveTo(px, py); });
     ctx.stroke(); ctx.setLineDash([]);
+  }
+
+  // An (x, y, theta) result: {poses [[x, y, theta]], directions [+1/-1], cusps [i],
+  // shape {kind, radius, vertices} (robot frame, cells), outlines [i], start, goal}.
+  // Outlines faint at `outlines`, the start's green and the goal's red; the parts driven
+  // forward solid in the path colour, those in reverse dashed purple; a white diamond
+  // at each cusp. Without poses (nothing found, or a preview), the start's and goal's
+  // footprints. Theta is counter-clockwise as drawn: the row axis points down.
+  drawPoses(r) {
+    const { ctx, size } = this;
+    const poses = r.poses || [];
+    const n = poses.length;
+    const shape = r.shape && !(r.shape.kind === "disc" && !(r.shape.radius > 0)) ? r.shape : null;
+    const ends = n ? [[poses[0], "start"], [poses[n - 1], "goal"]] : [[r.start, "start"], [r.goal, "goal"]];
+    if (shape) {
+      for (const i of r.outlines || []) {
+        if (i === 0 || i === n - 1 || !poses[i]) continue;
+        this.outline(shape, poses[i], COLORS.footprint, 0.07, 0.45, 1);
+      }
+      for (const [p, role] of ends) if (p && p[2] !== null && p[2] !== undefined) this.outline(shape, p, role === "start" ? COLORS.start : COLORS.goal, 0.22, 0.95, 1.6);
+    }
+    if (n > 1) {
+      const dirs = r.directions && r.directions.length === n ? r.directions : poses.map(() => 1);
+      const cusps = (r.cusps || []).filter(c => c > 0 && c < n - 1);
+      const cuts = [0, ...cusps, n - 1];
+      const w = Math.max(2, size / 3);
+      for (let k = 0; k + 1 < cuts.length; k++) {
+        const a = cuts[k], b = cuts[k + 1];
+        if (b <= a) continue;
+        const forward = dirs[b] >= 0;
+        this.polyline(poses.slice(a, b + 1), forward ? COLORS.path : COLORS.reverse, w, forward ? [] : [Math.max(4, size * 0.6), Math.max(3, size * 0.4)]);
+        this.drawn[forward ? "forward" : "reverse"]++;
+      }
+      for (const c of cusps) {
+        const px = (poses[c][0] + 0.5) * size, py = (poses[c][1] + 0.5) * size, d = Math.max(4, size * 0.45);
+        ctx.fillStyle = COLORS.cusp; ctx.strokeStyle = "black"; ctx.lineWidth = 1;
+        ctx.beginPath(); ctx.moveTo(px, py - d); ctx.lineTo(px + d, py); ctx.lineTo(px, py + d); ctx.lineTo(px - d, py); ctx.closePath();
+        ctx.fill(); ctx.stroke();
+        this.drawn.cusps++;
+      }
+    }
+  }
+
+  // The footprint at pose (x, y, theta), filled with `alpha` and edged with `edgeAlpha`.
+  outline(shape, [x, y, th], color, alpha, edgeAlpha, width) {
+    const { ctx, size } = this;
+    const px = (x + 0.5) * size, py = (y + 0.5) * size;
+    ctx.beginPath();
+    if (shape.kind === "disc") ctx.arc(px, py, shape.radius * size, 0, 2 * Math.PI);
+    else {
+      const c = Math.cos(th), s = Math.sin(th);
+      shape.vertices.forEach(([vx, vy], i) => {
+        const qx = px + (c * vx - s * vy) * size, qy = py - (s * vx + c * vy) * size;
+        if (i) ctx.lineTo(qx, qy); else ctx.moveTo(qx, qy);
+      });
+      ctx.closePath();
+    }
+    ctx.fillStyle = color; ctx.globalAlpha = alpha; ctx.fill();
+    ctx.strokeStyle = color; ctx.globalAlpha = edgeAlpha; ctx.lineWidth = width; ctx.stroke();
+    ctx.globalAlpha = 1;
+    this.drawn.outlines++;
+  }
+
+  // Heading arrows at the start (green) and the goal (red), past the footprint's nose.
+  headings(r) {
+    const { ctx, size } = this;
+    const poses = r.poses || [];
+    const n = poses.length;
+    const shape = r.shape;
+    const nose = !shape ? 0 : shape.kind === "disc" ? shape.radius : Math.max(0, ...shape.vertices.map(v => v[0]));
+    const len = (nose + 1.5) * size;
+    const ends = n ? [[poses[0], COLORS.start], [poses[n - 1], COLORS.goal]] : [[r.start, COLORS.start], [r.goal, COLORS.goal]];
+    for (const [p, color] of ends) {
+      if (!p || p[2] === null || p[2] === undefined) continue;
+      const x0 = (p[0] + 0.5) * size, y0 = (p[1] + 0.5) * size;
+      const dx = Math.cos(p[2]), dy = -Math.sin(p[2]);
+      const x1 = x0 + dx * len, y1 = y0 + dy * len, h = Math.max(6, size * 0.7);
+      ctx.strokeStyle = color; ctx.fillStyle = color; ctx.lineWidth = Math.max(2, size / 5);
+      ctx.beginPath(); ctx.moveTo(x0, y0); ctx.lineTo(x1 - dx * h * 0.8, y1 - dy * h * 0.8); ctx.stroke();
+      ctx.beginPath(); ctx.moveTo(x1, y1);
+      ctx.lineTo(x1 - dx * h - dy * h * 0.5, y1 - dy * h + dx * h * 0.5);
+      ctx.lineTo(x1 - dx * h + dy * h * 0.5, y1 - dy * h - dx * h * 0.5);
+      ctx.closePath(); ctx.fill();
+      this.drawn.arrows++;
+    }
   }
 
   marker([x, y], color) {
