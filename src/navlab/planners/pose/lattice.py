@@ -281,10 +281,15 @@ class ControlSet:
 
 _CONTROL_SETS: dict[tuple[str, float, int], ControlSet] = {}
 _BUILD_LOCK = threading.Lock()
+#: the control sets kept (the most recently built; a server asked for many radii keeps
+#: no more than these)
+KEEP_SETS = 16
 
 
 def control_set(kinematics: str, radius: float, headings: int = HEADINGS) -> ControlSet:
     """The control set of ``kinematics`` at turning radius ``radius`` (built once, kept).
+
+    The :data:`KEEP_SETS` most recently built are kept.
 
     Examples
     --------
@@ -308,6 +313,8 @@ def control_set(kinematics: str, radius: float, headings: int = HEADINGS) -> Con
                                for b in range(HEADINGS))
                 cs = _CONTROL_SETS[key] = ControlSet(kinematics, key[1], headings,
                                                      tuple(prims), by_bin)
+                while len(_CONTROL_SETS) > KEEP_SETS:   # the oldest first (dicts keep order)
+                    del _CONTROL_SETS[next(iter(_CONTROL_SETS))]
     return cs
 
 
