@@ -994,11 +994,10 @@ def plot_comparison(
         fit_legend(fig, _legend_handles(grid, results, v), fontsize=font_pt(fig), max_ncols=6,
                    grow=grow)
     engine = fig.get_layout_engine()
-    if engine is not None and any(_pose_parts(r) is not None for r in results):
-        # the constrained layout of equal-aspect panels over a legend of three rows
-        # settles in its second pass: one here, so the one a save (or a draw) runs
-        # keeps the legend off the x labels and the suptitle off the panels' titles.
-        # (Pictures without poses are left as they were.)
+    if engine is not None:
+        # the constrained layout of equal-aspect panels over a legend settles in its
+        # second pass: one here, so the one a save (or a draw) runs keeps the legend
+        # off the x labels and the suptitle off the panels' titles
         engine.execute(fig)
     if path is not None:
         save_figure(fig, path)
