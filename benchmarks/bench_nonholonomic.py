@@ -157,6 +157,29 @@ def navlab_run(p: dict, kinematics: str, budget: float) -> dict:
             "cusps": len(r.cusps) if r.found else None}
 
 
+def navlab_sampling_run(p: dict, kinematics: str, planner: str, budget: float,
+                        seed: int) -> dict:
+    """navlab's sampling planner ``planner`` (``rrt-star``, ...) in (x, y, theta) for ``budget`` s.
+
+    Steering ``reeds-shepp`` for ``car``, ``dubins`` for ``car-forward``; the same footprint
+    test and motion check (``check_step`` 0.5, samples grown by a quarter cell) as OMPL's
+    callbacks below. Lengths along the curves (``arc_length``).
+    """
+    from navlab.planners import registry
+
+    grid = p["grid"]
+    s, g = p["start"], p["goal"]
+    prob = Problem(grid, (round(s[0]), round(s[1])), (round(g[0]), round(g[1])))
+    r = registry.get(planner).func(
+        prob, steering="reeds-shepp" if kinematics == "car" else "dubins",
+        min_turn_radius=p["radius"], footprint=p["footprint"], start_pose=s, goal_pose=g,
+        check_step=STEP, seed=seed, budget=navlab.Budget(time_limit=budget))
+    return {"found": r.found, "length": r.stats["arc_length"] if r.found else None,
+            "time_ms": r.time_ms, "first_ms": r.stats.get("time_to_first_ms"),
+            "iterations": r.stats.get("iterations"), "tree_nodes": r.stats.get("tree_nodes"),
+            "collision_checks": r.stats["collision_checks"]}
+
+
 # ------------------------------------------------------------------ OMPL
 def ompl_run(ob, og, ou, p: dict, space_name: str, planner: str, budget: float,
              seed: int) -> dict:
@@ -257,6 +280,8 @@ def main() -> int:
     # warm up: compile (or load) the kernels before anything is timed
     warm = built_in_problems()[0]
     navlab_run(warm, "car", 5.0)
+    for kin in ("car", "car-forward"):
+        navlab_sampling_run(warm, kin, "rrt-star", 0.1, 0)
     load = os.getloadavg()[0]
     print(f"navlab {navlab.__version__}, {platform.python_version()}, load {load:.2f} "
           f"on {os.cpu_count()} cores; budgets {budgets} s; {args.seeds} seeds for OMPL")
@@ -266,7 +291,11 @@ def main() -> int:
         for kin, space in pairs:
             nav = navlab_run(p, kin, max(budgets))
             row = {"problem": p["name"], "kinematics": kin, "space": space,
-                   "navlab": nav, "ompl": {}}
+                   "navlab": nav, "ompl": {}, "navlab_sampling": {}}
+            for budget in budgets:
+                row["navlab_sampling"][f"rrt-star@{budget:g}"] = [
+                    navlab_sampling_run(p, kin, "rrt-star", budget, k)
+                    for k in range(args.seeds)]
             if ompl is not None:
                 for planner in ("RRTstar", "BITstar"):
                     for budget in budgets:
@@ -275,6 +304,11 @@ def main() -> int:
                         row["ompl"][f"{planner}@{budget:g}"] = runs
             rows.append(row)
             print_row(row)
+            for name, runs in row["navlab_sampling"].items():
+                ok = sum(r["found"] for r in runs)
+                print(f"  {'navlab ' + name:18} {ok:>5}/{len(runs)} "
+                      f"{fmt(med([r['length'] for r in runs])):>8} "
+                      f"{fmt(med([r['time_ms'] for r in runs])):>9}")
     targets = summarize(rows, budgets)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -324,6 +358,35 @@ def summarize(rows: list[dict], budgets: list[float]) -> dict:
         ratio = "-" if ref is None or not nav["found"] else f"{nav['length'] / ref:.3f}"
         print(f"  {key:34} length ratio navlab/OMPL-best {ratio:>6}  "
               f"{'met' if shorter and faster else 'NOT met'}")
+    print("\ntargets: navlab RRT* within 5% of OMPL's RRT* at equal time (median length over "
+          "seeds at each budget, and solved at least as often)")
+    for row in rows:
+        key = f"{row['problem']}|{row['kinematics']}"
+        per: dict[str, dict] = {}
+        met = True
+        for budget in budgets:
+            b = f"{budget:g}"
+            ours = row.get("navlab_sampling", {}).get(f"rrt-star@{b}", [])
+            theirs = row["ompl"].get(f"RRTstar@{b}", [])
+            n_ok, o_ok = sum(r["found"] for r in ours), sum(r["found"] for r in theirs)
+            n_len = med([r["length"] for r in ours])
+            o_len = med([r["length"] for r in theirs])
+            ok = n_ok >= o_ok and (o_len is None or (n_len is not None
+                                                     and n_len <= 1.05 * o_len))
+            met = met and ok
+            per[b] = {"navlab_solved": n_ok, "ompl_solved": o_ok, "navlab_length": n_len,
+                      "ompl_length": o_len, "met": ok,
+                      "ratio": None if n_len is None or o_len is None else n_len / o_len}
+        # neither solved at any budget: nothing to compare (null, "n/a")
+        compared = any(v["navlab_solved"] or v["ompl_solved"] for v in per.values())
+        if key in out:
+            out[key]["rrt_star_within_5pct"] = met if compared else None
+            out[key]["rrt_star"] = per
+        cells = "  ".join(f"@{b}s {v['navlab_solved']}/{v['ompl_solved']} "
+                          f"{'-' if v['ratio'] is None else format(v['ratio'], '.3f')}"
+                          for b, v in per.items())
+        verdict = "n/a (neither solved)" if not compared else "met" if met else "NOT met"
+        print(f"  {key:34} solved navlab/OMPL, length ratio: {cells}  {verdict}")
     return out
 
 

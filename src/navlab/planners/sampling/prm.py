@@ -21,6 +21,13 @@ vertices in all (then the status is ``iteration_limit``) or the time limit.
 ``navlab.plan(..., algorithm="prm")`` keeps one roadmap per map and settings (seed,
 connection, k, radius) with the map, so repeated queries on one map reuse and, when
 needed, grow it; a note says whether the roadmap was built, reused or grown.
+
+``steering``: ``"straight"`` (the default: this roadmap of points) or ``"dubins"`` /
+``"reeds-shepp"``: a roadmap of poses joined by a car's curves, with the pose options
+``footprint``, ``min_turn_radius``, ``start_heading``, ``goal_heading``,
+``start_pose``, ``goal_pose`` and ``check_step``
+(:class:`navlab.planners.pose.sampling.PoseRoadmap`); the result carries ``poses`` and
+``directions``.
 """
 
 from __future__ import annotations
@@ -48,7 +55,7 @@ from navlab.planners._continuous import (
     waypoint_result,
 )
 from navlab.planners.registry import PlannerSpec, register
-from navlab.planners.sampling.rrt import rewire_gamma
+from navlab.planners.sampling.rrt import POSE_OPTIONS, rewire_gamma, steering_choice
 from navlab.planners.timing import Stopwatch
 
 __all__ = ["CONNECTIONS", "PRMRoadmap", "prm"]
@@ -206,11 +213,14 @@ def _roadmap_for(problem: Problem, seed: int, connection: str, k: int,
 def prm(problem: Problem, *, budget: Budget | None = None, record: bool = False,
         seed: int = 0, connection: str = "star", k: int = 10,
         connect_radius: float | None = None, nodes: int = DEFAULT_NODES,
-        iterations: int | None = None) -> PlanResult:
+        iterations: int | None = None, steering: str = "straight", footprint: Any = None,
+        min_turn_radius: Any = None, start_heading: Any = None, goal_heading: Any = None,
+        start_pose: Any = None, goal_pose: Any = None, check_step: Any = None) -> PlanResult:
     """PRM on the map's kept roadmap (built with ``nodes`` vertices, grown as needed).
 
     ``iterations`` caps the roadmap's vertices for this query (default 32000, or no cap
-    but the time limit when there is one).
+    but the time limit when there is one). ``steering`` ``dubins`` or ``reeds-shepp``:
+    a roadmap of poses (see the module notes).
 
     Examples
     --------
@@ -222,10 +232,20 @@ def prm(problem: Problem, *, budget: Budget | None = None, record: bool = False,
     (True, True)
     """
     algorithm = "prm"
+    pose = {"footprint": footprint, "min_turn_radius": min_turn_radius,
+            "start_heading": start_heading, "goal_heading": goal_heading,
+            "start_pose": start_pose, "goal_pose": goal_pose, "check_step": check_step}
+    steering, ignored = steering_choice(algorithm, steering, pose)
+    if steering != "straight":
+        from navlab.planners.pose.sampling import prm_se2
+
+        return prm_se2(problem, steering=steering, budget=budget, record=record, seed=seed,
+                       connection=connection, k=k, connect_radius=connect_radius,
+                       nodes=nodes, iterations=iterations, **pose)
     t0 = Stopwatch()
     warm_on_tiny("prm", prm, nodes=30)  # the kernels, once per process (one-time work)
     checker = checker_for(problem)
-    notes = moves_note(problem, algorithm)
+    notes = moves_note(problem, algorithm) + ignored
     seed = check_seed(seed)
     connection = check_choice("connection", connection, CONNECTIONS)
     k = check_int("k", k)
@@ -296,5 +316,6 @@ register(PlannerSpec(
     optimality="asymptotically with connection=star (PRM*), by the roadmap's edge costs",
     is_optimal=lambda p, o: False,
     options={"seed": 0, "connection": "star", "k": 10, "connect_radius": None,
-             "nodes": DEFAULT_NODES, "iterations": None},
+             "nodes": DEFAULT_NODES, "iterations": None, "steering": "straight",
+             **POSE_OPTIONS},
 ))

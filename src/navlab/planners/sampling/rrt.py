@@ -26,6 +26,12 @@ the cell costs along the path, and a note says the planner ignored them.
 ``stats``: ``samples`` (samples drawn), ``collision_checks`` (segment and point
 checks), ``iterations``, ``tree_nodes``, ``time_to_first_ms`` (wall time until the
 first path) and ``cost_history`` (``[time_ms, iteration, cost]`` at each improvement).
+
+``steering``: ``"straight"`` (the default: the planners above, for a point) or
+``"dubins"`` / ``"reeds-shepp"``: the same planners in (x, y, theta) for a car, with the
+pose options ``footprint``, ``min_turn_radius``, ``start_heading``, ``goal_heading``,
+``start_pose``, ``goal_pose`` and ``check_step`` (:mod:`navlab.planners.pose.sampling`);
+their results carry ``poses`` and ``directions``. ``rrt-connect`` plans straight only.
 """
 
 from __future__ import annotations
@@ -37,12 +43,14 @@ import numpy as np
 from numpy.typing import NDArray
 
 from navlab.core.budget import Budget
+from navlab.core.errors import InvalidOption
 from navlab.core.jit import njit
 from navlab.core.problem import Problem
 from navlab.core.result import PlanResult, PlanStatus, Roadmap
 from navlab.geometry.raycast import segment_hit_nb
 from navlab.planners._continuous import (
     Termination,
+    check_choice,
     check_int,
     check_number,
     check_seed,
@@ -57,7 +65,8 @@ from navlab.planners.timing import Stopwatch
 
 _C: dict[str, Any] = {"cache": True, "nogil": True}
 
-__all__ = ["informed_rrt_star", "rewire_gamma", "rrt", "rrt_connect", "rrt_star"]
+__all__ = ["POSE_OPTIONS", "STEERINGS", "informed_rrt_star", "rewire_gamma", "rrt", "rrt_connect",
+           "rrt_star", "steering_choice"]
 
 #: Default iterations of the planners that stop at their first path, and of the anytime
 #: ones, when no time limit is given (with a time limit, all run until it).
@@ -69,6 +78,24 @@ ANYTIME_ITERATIONS = 3000
 STEP_FRACTION = 0.05
 MIN_STEP = 2.0
 _BLOCK = 1024
+#: ``steering``: straight segments (a point), or a car's curves in (x, y, theta)
+STEERINGS = ("straight", "dubins", "reeds-shepp")
+#: the (x, y, theta) options, used with ``steering`` dubins or reeds-shepp (default None)
+POSE_OPTIONS: dict[str, Any] = {"footprint": None, "min_turn_radius": None,
+                                "start_heading": None, "goal_heading": None,
+                                "start_pose": None, "goal_pose": None, "check_step": None}
+
+
+def steering_choice(algorithm: str, steering: Any,
+                    pose: dict[str, Any]) -> tuple[str, tuple[str, ...]]:
+    """The checked ``steering``, and a note when pose options come with straight steering."""
+    steering = check_choice("steering", steering, STEERINGS)
+    given = [k for k, v in pose.items() if v is not None]
+    if steering != "straight" or not given:
+        return steering, ()
+    return "straight", (f"{algorithm} with steering 'straight' plans a point: "
+                        f"{', '.join(given)} ignored (steering 'dubins' or 'reeds-shepp' "
+                        f"plans poses with them)",)
 
 
 def rewire_gamma(free_area: float, factor: float = 1.1) -> float:
@@ -282,11 +309,21 @@ def _stats(sampler: _Sampler, checker: Any, iterations: int, nodes: int,
 
 def _grow(problem: Problem, algorithm: str, *, star: bool, informed: bool,
           budget: Budget | None, record: bool, seed: Any, iterations: Any, step: Any,
-          goal_bias: Any, rewire_factor: Any = 1.1) -> PlanResult:
-    """RRT, RRT* and Informed RRT*: one loop."""
+          goal_bias: Any, rewire_factor: Any = 1.1, steering: Any = "straight",
+          pose: dict[str, Any] | None = None) -> PlanResult:
+    """RRT, RRT* and Informed RRT*: one loop (in (x, y, theta) with a car's steering)."""
+    pose = pose or {}
+    steering, ignored = steering_choice(algorithm, steering, pose)
+    if steering != "straight":
+        from navlab.planners.pose.sampling import grow_se2
+
+        return grow_se2(problem, algorithm, star=star, informed=informed, steering=steering,
+                        budget=budget, record=record, seed=seed, iterations=iterations,
+                        step=step, goal_bias=goal_bias, rewire_factor=rewire_factor, **pose)
     t0 = Stopwatch()
     warm_up(star)
     checker, notes, s, t = _common(problem, algorithm)
+    notes += ignored
     opt = _Options(problem, checker, budget, seed, iterations, step, goal_bias,
                    anytime=star)
     options = dict(opt.options)
@@ -380,6 +417,13 @@ def _grow(problem: Problem, algorithm: str, *, star: bool, informed: bool,
     )
 
 
+def _pose(footprint: Any, min_turn_radius: Any, start_heading: Any, goal_heading: Any,
+          start_pose: Any, goal_pose: Any, check_step: Any) -> dict[str, Any]:
+    return {"footprint": footprint, "min_turn_radius": min_turn_radius,
+            "start_heading": start_heading, "goal_heading": goal_heading,
+            "start_pose": start_pose, "goal_pose": goal_pose, "check_step": check_step}
+
+
 def warm_up(star: bool = True) -> float:
     """Load (or compile) the RRT family's kernels once per process, as one-time work.
 
@@ -396,7 +440,9 @@ def warm_up(star: bool = True) -> float:
 
 def rrt(problem: Problem, *, budget: Budget | None = None, record: bool = False,
         seed: int = 0, iterations: int | None = None, step: Any = "auto",
-        goal_bias: float = 0.05) -> PlanResult:
+        goal_bias: float = 0.05, steering: str = "straight", footprint: Any = None,
+        min_turn_radius: Any = None, start_heading: Any = None, goal_heading: Any = None,
+        start_pose: Any = None, goal_pose: Any = None, check_step: Any = None) -> PlanResult:
     """RRT: a tree toward random samples until it reaches the goal.
 
     Examples
@@ -409,12 +455,18 @@ def rrt(problem: Problem, *, budget: Budget | None = None, record: bool = False,
     (True, [2.0, 10.0], [27.0, 10.0], True)
     """
     return _grow(problem, "rrt", star=False, informed=False, budget=budget, record=record,
-                 seed=seed, iterations=iterations, step=step, goal_bias=goal_bias)
+                 seed=seed, iterations=iterations, step=step, goal_bias=goal_bias,
+                 steering=steering, pose=_pose(footprint, min_turn_radius, start_heading,
+                                               goal_heading, start_pose, goal_pose,
+                                               check_step))
 
 
 def rrt_star(problem: Problem, *, budget: Budget | None = None, record: bool = False,
              seed: int = 0, iterations: int | None = None, step: Any = "auto",
-             goal_bias: float = 0.05, rewire_factor: float = 1.1) -> PlanResult:
+             goal_bias: float = 0.05, rewire_factor: float = 1.1, steering: str = "straight",
+             footprint: Any = None, min_turn_radius: Any = None, start_heading: Any = None,
+             goal_heading: Any = None, start_pose: Any = None, goal_pose: Any = None,
+             check_step: Any = None) -> PlanResult:
     """RRT*: RRT with the cheapest parent in the rewiring radius, and rewiring.
 
     Examples
@@ -428,22 +480,30 @@ def rrt_star(problem: Problem, *, budget: Budget | None = None, record: bool = F
     """
     return _grow(problem, "rrt-star", star=True, informed=False, budget=budget,
                  record=record, seed=seed, iterations=iterations, step=step,
-                 goal_bias=goal_bias, rewire_factor=rewire_factor)
+                 goal_bias=goal_bias, rewire_factor=rewire_factor, steering=steering,
+                 pose=_pose(footprint, min_turn_radius, start_heading, goal_heading,
+                            start_pose, goal_pose, check_step))
 
 
 def informed_rrt_star(problem: Problem, *, budget: Budget | None = None,
                       record: bool = False, seed: int = 0, iterations: int | None = None,
                       step: Any = "auto", goal_bias: float = 0.05,
-                      rewire_factor: float = 1.1) -> PlanResult:
+                      rewire_factor: float = 1.1, steering: str = "straight",
+                      footprint: Any = None, min_turn_radius: Any = None,
+                      start_heading: Any = None, goal_heading: Any = None,
+                      start_pose: Any = None, goal_pose: Any = None,
+                      check_step: Any = None) -> PlanResult:
     """Informed RRT*: RRT* sampling only the ellipse that can improve the path."""
     return _grow(problem, "informed-rrt-star", star=True, informed=True, budget=budget,
                  record=record, seed=seed, iterations=iterations, step=step,
-                 goal_bias=goal_bias, rewire_factor=rewire_factor)
+                 goal_bias=goal_bias, rewire_factor=rewire_factor, steering=steering,
+                 pose=_pose(footprint, min_turn_radius, start_heading, goal_heading,
+                            start_pose, goal_pose, check_step))
 
 
 def rrt_connect(problem: Problem, *, budget: Budget | None = None, record: bool = False,
                 seed: int = 0, iterations: int | None = None, step: Any = "auto",
-                goal_bias: float = 0.0) -> PlanResult:
+                goal_bias: float = 0.0, steering: str = "straight") -> PlanResult:
     """RRT-Connect: trees from both ends, each pulled toward the other's new vertex.
 
     Examples
@@ -456,6 +516,10 @@ def rrt_connect(problem: Problem, *, budget: Budget | None = None, record: bool 
     (True, True)
     """
     algorithm = "rrt-connect"
+    if steering_choice(algorithm, steering, {})[0] != "straight":
+        raise InvalidOption(f"rrt-connect plans with steering 'straight' only (joining two "
+                            f"trees needs a curve to end exactly on the other tree), got "
+                            f"{steering!r}; rrt, rrt-star and informed-rrt-star take it")
     t0 = Stopwatch()
     warm_up(False)
     checker, notes, s, t = _common(problem, algorithm)
@@ -538,25 +602,27 @@ def rrt_connect(problem: Problem, *, budget: Budget | None = None, record: bool 
 _SAMPLING: dict[str, Any] = dict(family="sampling", continuous=True, seeded=True, complete=False,
                  is_optimal=lambda p, o: False)
 _BASE = {"seed": 0, "iterations": None, "step": "auto", "goal_bias": 0.05}
+_STEER = {"steering": "straight", **POSE_OPTIONS}
 
 register(PlannerSpec(
     name="rrt", func=rrt, summary="RRT: rapidly-exploring random tree (first path)",
-    optimality="never", options=_BASE, **_SAMPLING,
+    optimality="never", options={**_BASE, **_STEER}, **_SAMPLING,
 ))
 register(PlannerSpec(
     name="rrt-connect", func=rrt_connect,
     summary="RRT-Connect: two trees grown toward each other (first path)",
-    optimality="never", options={**_BASE, "goal_bias": 0.0}, **_SAMPLING,
+    optimality="never", options={**_BASE, "goal_bias": 0.0, "steering": "straight"},
+    **_SAMPLING,
 ))
 register(PlannerSpec(
     name="rrt-star", func=rrt_star, anytime=True,
     summary="RRT*: rewiring RRT, anytime (asymptotically optimal)",
     optimality="asymptotically (in the limit of samples, by length)",
-    options={**_BASE, "rewire_factor": 1.1}, **_SAMPLING,
+    options={**_BASE, "rewire_factor": 1.1, **_STEER}, **_SAMPLING,
 ))
 register(PlannerSpec(
     name="informed-rrt-star", func=informed_rrt_star, anytime=True,
     summary="Informed RRT*: RRT* sampling the ellipse that can improve the path",
     optimality="asymptotically (in the limit of samples, by length)",
-    options={**_BASE, "rewire_factor": 1.1}, **_SAMPLING,
+    options={**_BASE, "rewire_factor": 1.1, **_STEER}, **_SAMPLING,
 ))
