@@ -169,3 +169,22 @@ def test_bad_trajectory_flags(capsys, tmp_path, monkeypatch, args, words):
     code, _, err = run(capsys, "plan", ARENA, "-s", "2,6", "-g", "36,40", *args)
     assert code == 2 and words in one_line_error(err)
     assert not (tmp_path / "t.csv").exists()
+
+
+def test_the_sampling_planners_steer_along_curves_from_the_cli(capsys):
+    code, out, _ = run(capsys, "plan", ARENA, "-s", "2,6,0", "-g", "36,40,90",
+                       "--min-turn-radius", "3", "-a", "rrt-star", "--iterations", "1500",
+                       "--seed", "2", "--json")
+    d = json.loads(out)
+    assert code == 0 and d["found"] and d["options"]["steering"] == "reeds-shepp"
+    np.testing.assert_allclose(d["poses"][0], [2, 6, 0], atol=1e-9)
+    np.testing.assert_allclose(d["poses"][-1], [36, 40, math.pi / 2], atol=1e-6)
+    code, out, _ = run(capsys, "plan", ARENA, "-s", "2,6,0", "-g", "36,40,90",
+                       "--kinematics", "car-forward", "--min-turn-radius", "3", "-a", "rrt",
+                       "--iterations", "1500", "--json")
+    d = json.loads(out)
+    assert d["options"]["steering"] == "dubins" and set(d["directions"]) <= {1}
+    code, _, err = run(capsys, "plan", ARENA, "-s", "2,6,0", "-g", "36,40,90",
+                       "--kinematics", "diff", "-a", "prm")
+    assert code == 2 and "-a prm steers along Dubins or Reeds-Shepp curves" in \
+        one_line_error(err)

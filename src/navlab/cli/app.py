@@ -379,9 +379,16 @@ def _plan_pose(map_file: Path, start: str, goal: str, algorithm: str, pose: dict
             raise InvalidOption(f"--{flag} plans in time: it goes with -a sipp")
     heuristic, weight, tie_break, connectivity, diagonal_cost, corner_cutting, seed, \
         iterations = moves
+    explicit = (click.get_current_context().get_parameter_source("algorithm")
+                is not click.core.ParameterSource.DEFAULT)
+    if explicit:
+        check_algorithms([algorithm])
+    from navlab.planners import registry as planners
+
+    sampled = explicit and "steering" in planners.get(algorithm).options
     for flag, value in (("--heuristic", heuristic), ("--weight", weight),
-                        ("--tie-break", tie_break), ("--seed", seed),
-                        ("--iterations", iterations),
+                        ("--tie-break", tie_break), ("--seed", None if sampled else seed),
+                        ("--iterations", None if sampled else iterations),
                         ("--connectivity", None if connectivity == 8 else connectivity),
                         ("--diagonal-cost", None if abs(diagonal_cost - 2 ** 0.5) < 1e-12
                          else diagonal_cost),
@@ -389,11 +396,8 @@ def _plan_pose(map_file: Path, start: str, goal: str, algorithm: str, pose: dict
         if value is not None:
             raise InvalidOption(f"{flag} does not apply to (x, y, theta) planning (its "
                                 "moves are the kinematics' arcs)")
-    explicit = (click.get_current_context().get_parameter_source("algorithm")
-                is not click.core.ParameterSource.DEFAULT)
-    if explicit:
-        check_algorithms([algorithm])
-    opts = _search_options(None, None, 8, 2 ** 0.5, False, None, None, planner_opts)
+    opts = _search_options(None, None, 8, 2 ** 0.5, False, seed if sampled else None,
+                           iterations if sampled else None, planner_opts)
     return run_pose_plan(map_file, start, goal, algorithm, explicit, opts,
                          _budget(max_expansions, time_limit), json_out, plot, unknown, pose,
                          bool(robot.get("world")), view, traj)

@@ -87,12 +87,32 @@ def _planner_names(algorithm: str | None, explicit: bool) -> str:
     if algorithm is None or not explicit:
         return "hybrid-astar"
     spec = registry.get(algorithm)
-    if spec.family != "pose":
-        pose = ", ".join(s.name for s in registry.specs() if s.family == "pose")
+    if spec.family != "pose" and "steering" not in spec.options:
+        pose = ", ".join([s.name for s in registry.specs() if s.family == "pose"]
+                         + [s.name for s in registry.specs() if "steering" in s.options])
         raise InvalidOption(f"-a {algorithm} plans for a point or a disc; (x, y, theta) "
                             f"planning (--kinematics, --footprint, --min-turn-radius, a THETA) "
                             f"takes {pose}")
     return algorithm
+
+
+def _steering(name: str, opts: dict[str, Any]) -> dict[str, Any]:
+    """A sampling planner's steering from the kinematics.
+
+    Reeds-Shepp for ``car``, Dubins for ``car-forward`` (``diff`` turns on the spot:
+    no such planner yet).
+    """
+    from navlab.planners import registry
+
+    spec = registry.get(name)
+    if "steering" not in spec.options or spec.family == "pose":
+        return opts
+    kin = opts.pop("kinematics", "car")
+    if kin == "diff":
+        raise InvalidOption(f"-a {name} steers along Dubins or Reeds-Shepp curves: "
+                            "--kinematics car or car-forward (diff: -a hybrid-astar or lattice)")
+    opts.setdefault("steering", "reeds-shepp" if kin == "car" else "dubins")
+    return opts
 
 
 def _query(map_file: Path, start: str, goal: str, unknown: str, pose: dict[str, Any],
@@ -162,6 +182,7 @@ def run_pose_plan(map_file: Path, start: str, goal: str, algorithm: str, explici
     if plot is not None:
         cli.check_plot_path(plot)
     grid, popts, s, g = _query(map_file, start, goal, unknown, pose, world)
+    popts = _steering(name, popts)
     result = plan_path(grid, s, g, name, budget=budget, record=plot is not None,
                        **{k: v for k, v in opts.items()
                           if k not in ("connectivity", "diagonal_cost", "corner_cutting")},

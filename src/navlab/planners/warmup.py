@@ -56,6 +56,21 @@ def _registered(family: str) -> None:
                 spec.func(problem)
 
 
+def _pose() -> None:
+    """The (x, y, theta) planners, and the sampling planners steered along curves."""
+    from navlab.core.problem import Problem
+    from navlab.planners import registry
+
+    _registered("pose")
+    grid = _tiny()
+    for spec in registry.specs():
+        # the planners that steer along curves (rrt-connect takes straight steering only)
+        if "steering" in spec.options and "min_turn_radius" in spec.options:
+            for steering in ("dubins", "reeds-shepp"):
+                spec.func(Problem(grid, (0, 2), (5, 2)),  # type: ignore[arg-type]
+                          steering=steering, iterations=50, min_turn_radius=1.0)
+
+
 def _drivers() -> None:
     from navlab.planners import bound
 
@@ -90,7 +105,7 @@ _WARM: dict[str, Callable[[], None]] = {
     "sampling": lambda: _registered("sampling"),
     "roadmap": lambda: _registered("roadmap"),
     "field": lambda: _registered("field"),
-    "pose": lambda: _registered("pose"),
+    "pose": lambda: _pose(),
     "robot": _robot,
 }
 
