@@ -356,8 +356,10 @@ def summarize(rows: list[dict], budgets: list[float]) -> dict:
                     "navlab_length": nav["length"], "ompl_best_length": ref,
                     "navlab_time_ms": nav["time_ms"]}
         ratio = "-" if ref is None or not nav["found"] else f"{nav['length'] / ref:.3f}"
-        print(f"  {key:34} length ratio navlab/OMPL-best {ratio:>6}  "
-              f"{'met' if shorter and faster else 'NOT met'}")
+        verdict = ("n/a (neither solved)" if ref is None and not nav["found"]
+                   else "met" if shorter and faster else "NOT met")
+        out[key]["verdict"] = verdict
+        print(f"  {key:34} length ratio navlab/OMPL-best {ratio:>6}  {verdict}")
     print("\ntargets: navlab RRT* within 5% of OMPL's RRT* at equal time (median length over "
           "seeds at each budget, and solved at least as often)")
     for row in rows:
