@@ -80,7 +80,7 @@ def bad(capsys, *args) -> str:
     (["bench", data_path("arena.map.scen"), "-a", "astar,jsp"], "unknown algorithm 'jsp'",
      "did you mean 'jps'?"),
     (["plan", STUDY, *Q, "-a", "prm", "-o", "conection=knn"],
-     "unknown option(s) conection; prm takes connect_radius, connection",
+     "unknown option(s) conection; prm takes check_step, connect_radius, connection",
      "did you mean 'connection'?"),
     (["simulate", "corridor-box", "--param", "horizn=2"],
      "controller.params.horizn: dwa has no such parameter", "did you mean 'horizon'?"),

@@ -30,7 +30,6 @@ from __future__ import annotations
 import math
 import time
 from dataclasses import dataclass, field, replace
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -42,7 +41,7 @@ from navlab.local.car import CAR_CONTROLLERS, CarTracker
 from navlab.robot.car import CarSpec, CarState
 from navlab.sim.world import MovingDisc, Shape, World
 
-__all__ = ["CarRun", "CarScenario", "drive_car", "parse_car"]
+__all__ = ["CarRun", "CarScenario", "drive_car"]
 
 
 @dataclass(frozen=True)
@@ -91,83 +90,6 @@ class CarScenario:
         if time_limit is not None:
             s = replace(s, time_limit=float(time_limit))
         return s
-
-
-def parse_car(doc: Any, top: dict[str, Any], known: GridMap, shapes: dict[str, Any],
-              moving: tuple[Any, ...], path: str) -> CarScenario:
-    """The car's part of a scenario file (called by ``parse_scenario``)."""
-    from navlab.sim import scenario as sc
-
-    allowed = ("kind", *CarSpec.__dataclass_fields__)
-    r = sc._field(doc, "robot", sc._mapping, top.get("robot"), allowed)
-    for k, v in r.items():
-        if k != "kind":
-            sc._field(doc, f"robot.{k}", sc._num, v, "", lo=-math.inf)
-    car = sc._field(doc, "robot", CarSpec, **{k: v for k, v in r.items() if k != "kind"})
-    for key in ("sensor", "perception", "robots"):
-        if top.get(key):
-            raise doc.error(key, f"{key} is not simulated for a car yet (a car drives on its "
-                                 "known map; leave it out)")
-    if any(not isinstance(m, MovingDisc) for m in moving):
-        raise doc.error("world.moving", "people who react are not simulated with a car yet")
-    start = sc._field(doc, "start", sc._point, top["start"])
-    goal = sc._field(doc, "goal", sc._point, top["goal"])
-    heading = math.radians(sc._field(doc, "heading_deg", sc._num, top.get("heading_deg", 0.0),
-                                     ""))
-    gh = math.radians(sc._field(doc, "goal_heading_deg", sc._num,
-                                top.get("goal_heading_deg", 0.0), ""))
-    tol = sc._field(doc, "goal_tolerance", sc._num, top.get("goal_tolerance", 0.1), "",
-                    lo=0, strict=True)
-    htol = math.radians(sc._field(doc, "heading_tolerance_deg", sc._num,
-                                  top.get("heading_tolerance_deg", 10.0), "", lo=0,
-                                  strict=True, hi=180))
-    pd = sc._field(doc, "planner", sc._mapping, top.get("planner"),
-                   ("name", "options", "margin", "turn_margin"))
-    if pd.get("name", "hybrid-astar") not in ("hybrid-astar", "lattice"):
-        raise doc.error("planner.name", f"a car plans with hybrid-astar or lattice, got "
-                                        f"{pd.get('name')!r}")
-    opts = pd.get("options") or {}
-    if not isinstance(opts, dict):
-        raise doc.error("planner.options", "must be a mapping of planner options")
-    cd = sc._field(doc, "controller", sc._mapping, top.get("controller"), ("name", "follow"))
-    cname = cd.get("name", "pure-pursuit")
-    follow = cd.get("follow", "path")
-    if follow not in ("path", "trajectory"):
-        raise doc.error("controller.follow", f"must be path or trajectory, got {follow!r}")
-    if cname not in CAR_CONTROLLERS:
-        raise doc.error("controller.name", f"must be one of {', '.join(CAR_CONTROLLERS)} for a "
-                                           f"car, got {cname!r}")
-    sm = sc._field(doc, "sim", sc._mapping, top.get("sim"), ("dt", "time_limit",
-                                                           "replan_error"))
-    scen = CarScenario(
-        name=str(top.get("name") or Path(path).stem), source=path,
-        description=str(top.get("description") or "").strip(), known=known,
-        add=shapes["add"], remove=shapes["remove"], moving=tuple(moving), robot=car,
-        start=(start[0], start[1]), heading=heading, goal=(goal[0], goal[1]), goal_heading=gh,
-        goal_tolerance=tol, heading_tolerance=htol, controller=cname, follow=follow,
-        margin=sc._field(doc, "planner.margin", sc._num, pd.get("margin", 0.05), "", lo=0),
-        turn_margin=sc._field(doc, "planner.turn_margin", sc._num, pd.get("turn_margin", 0.1),
-                              "", lo=0),
-        planner_options=dict(opts),
-        dt=sc._field(doc, "sim.dt", sc._num, sm.get("dt", 0.05), "", lo=0, strict=True,
-                     hi=0.5),
-        time_limit=sc._field(doc, "sim.time_limit", sc._num, sm.get("time_limit", 60.0), "",
-                             lo=0, strict=True),
-        replan_error=sc._field(doc, "sim.replan_error", sc._num, sm.get("replan_error", 0.3),
-                               "", lo=0, strict=True))
-    f = scen.world().frame
-    fp = car.footprint.scaled(1.0 / f.res)
-    from navlab.geometry.footprint import poses_collide
-
-    world = scen.world()
-    for key, (x, y), th in (("start", scen.start, scen.heading),
-                            ("goal", scen.goal, scen.goal_heading)):
-        cx, cy = f.to_cell((x, y)).tolist()
-        if poses_collide(world.true.occupancy, np.zeros(known.shape), fp, [(cx, cy, th)])[0]:
-            raise doc.error(key, f"the car ({car.length:g} x {car.width:g} m) at ({x:g}, {y:g}) "
-                                 f"facing {math.degrees(th):g} deg touches an obstacle or "
-                                 "leaves the map")
-    return scen
 
 
 @dataclass

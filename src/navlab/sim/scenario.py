@@ -582,9 +582,7 @@ def parse_any(text: str, path: str | Path = "<string>", *, base: Path | None = N
                    for i, it in enumerate(moving_items))
 
     if isinstance(top.get("robot"), dict) and top["robot"].get("kind") == "car":
-        from navlab.sim.car import parse_car
-
-        return parse_car(doc, top, known, shapes, moving, path)
+        return _car_scenario(doc, top, known, shapes, moving, str(path))
     for key in ("goal_heading_deg", "heading_tolerance_deg"):
         if key in top:
             raise doc.error(key, "goes with a car (robot: {kind: car, ...}): a round robot "
@@ -689,6 +687,86 @@ def parse_any(text: str, path: str | Path = "<string>", *, base: Path | None = N
     _check_endpoints(doc, scen)
     if top.get("robots"):
         scen = replace(scen, others=_robots(doc, top["robots"], scen, robot_doc))
+    return scen
+
+
+def _car_scenario(doc: _Doc, top: dict[str, Any], known: GridMap, shapes: dict[str, Any],
+                  moving: tuple[Any, ...], path: str) -> CarScenario:
+    """A car's scenario (``robot: {kind: car}``; :mod:`navlab.sim.car`)."""
+    import numpy as np
+
+    from navlab.geometry.footprint import poses_collide
+    from navlab.local.car import CAR_CONTROLLERS
+    from navlab.robot.car import CarSpec
+    from navlab.sim.car import CarScenario
+
+    allowed = ("kind", *CarSpec.__dataclass_fields__)
+    r = _field(doc, "robot", _mapping, top.get("robot"), allowed)
+    for k, v in r.items():
+        if k != "kind":
+            _field(doc, f"robot.{k}", _num, v, "", lo=-math.inf)
+    car = _field(doc, "robot", CarSpec, **{k: v for k, v in r.items() if k != "kind"})
+    for key in ("sensor", "perception", "robots"):
+        if top.get(key):
+            raise doc.error(key, f"{key} is not simulated for a car yet (a car drives on its "
+                                 "known map; leave it out)")
+    if any(not isinstance(m, MovingDisc) for m in moving):
+        raise doc.error("world.moving", "people who react are not simulated with a car yet")
+    start = _field(doc, "start", _point, top["start"])
+    goal = _field(doc, "goal", _point, top["goal"])
+    heading = math.radians(_field(doc, "heading_deg", _num, top.get("heading_deg", 0.0),
+                                     ""))
+    gh = math.radians(_field(doc, "goal_heading_deg", _num,
+                                top.get("goal_heading_deg", 0.0), ""))
+    tol = _field(doc, "goal_tolerance", _num, top.get("goal_tolerance", 0.1), "",
+                    lo=0, strict=True)
+    htol = math.radians(_field(doc, "heading_tolerance_deg", _num,
+                                  top.get("heading_tolerance_deg", 10.0), "", lo=0,
+                                  strict=True, hi=180))
+    pd = _field(doc, "planner", _mapping, top.get("planner"),
+                   ("name", "options", "margin", "turn_margin"))
+    if pd.get("name", "hybrid-astar") not in ("hybrid-astar", "lattice"):
+        raise doc.error("planner.name", f"a car plans with hybrid-astar or lattice, got "
+                                        f"{pd.get('name')!r}")
+    opts = pd.get("options") or {}
+    if not isinstance(opts, dict):
+        raise doc.error("planner.options", "must be a mapping of planner options")
+    cd = _field(doc, "controller", _mapping, top.get("controller"), ("name", "follow"))
+    cname = cd.get("name", "pure-pursuit")
+    follow = cd.get("follow", "path")
+    if follow not in ("path", "trajectory"):
+        raise doc.error("controller.follow", f"must be path or trajectory, got {follow!r}")
+    if cname not in CAR_CONTROLLERS:
+        raise doc.error("controller.name", f"must be one of {', '.join(CAR_CONTROLLERS)} for a "
+                                           f"car, got {cname!r}")
+    sm = _field(doc, "sim", _mapping, top.get("sim"), ("dt", "time_limit",
+                                                           "replan_error"))
+    scen = CarScenario(
+        name=str(top.get("name") or Path(path).stem), source=path,
+        description=str(top.get("description") or "").strip(), known=known,
+        add=shapes["add"], remove=shapes["remove"], moving=tuple(moving), robot=car,
+        start=(start[0], start[1]), heading=heading, goal=(goal[0], goal[1]), goal_heading=gh,
+        goal_tolerance=tol, heading_tolerance=htol, controller=cname, follow=follow,
+        margin=_field(doc, "planner.margin", _num, pd.get("margin", 0.05), "", lo=0),
+        turn_margin=_field(doc, "planner.turn_margin", _num, pd.get("turn_margin", 0.1),
+                              "", lo=0),
+        planner_options=dict(opts),
+        dt=_field(doc, "sim.dt", _num, sm.get("dt", 0.05), "", lo=0, strict=True,
+                     hi=0.5),
+        time_limit=_field(doc, "sim.time_limit", _num, sm.get("time_limit", 60.0), "",
+                             lo=0, strict=True),
+        replan_error=_field(doc, "sim.replan_error", _num, sm.get("replan_error", 0.3),
+                               "", lo=0, strict=True))
+    world = scen.world()
+    f = world.frame
+    fp = car.footprint.scaled(1.0 / f.res)
+    for key, (x, y), th in (("start", scen.start, scen.heading),
+                            ("goal", scen.goal, scen.goal_heading)):
+        cx, cy = f.to_cell((x, y)).tolist()
+        if poses_collide(world.true.occupancy, np.zeros(known.shape), fp, [(cx, cy, th)])[0]:
+            raise doc.error(key, f"the car ({car.length:g} x {car.width:g} m) at ({x:g}, {y:g}) "
+                                 f"facing {math.degrees(th):g} deg touches an obstacle or "
+                                 "leaves the map")
     return scen
 
 

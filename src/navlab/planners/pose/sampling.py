@@ -121,7 +121,7 @@ from navlab.planners._continuous import (
 )
 from navlab.planners.pose._common import PoseQuery, motion_poses, pose_stats, wrap
 from navlab.planners.pose._kernels import sample_at, sample_count
-from navlab.planners.sampling.rrt import (
+from navlab.planners.sampling._defaults import (
     ANYTIME_ITERATIONS,
     FIRST_PATH_ITERATIONS,
     MIN_STEP,
@@ -1653,7 +1653,7 @@ def prm_se2(problem: Problem, *, steering: str, budget: Budget | None = None,
     >>> r.found, r.poses[-1].round(9).tolist(), bool((r.directions == 1).all())
     (True, [27.0, 10.0, 0.0], True)
     """
-    from navlab.planners.sampling.prm import DEFAULT_MAX_NODES
+    from navlab.planners.sampling._defaults import DEFAULT_MAX_NODES
 
     algorithm = "prm"
     t0 = Stopwatch()

@@ -55,6 +55,7 @@ from navlab.planners._continuous import (
     waypoint_result,
 )
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.sampling._defaults import DEFAULT_MAX_NODES as _DEFAULT_MAX_NODES
 from navlab.planners.sampling.rrt import POSE_OPTIONS, rewire_gamma, steering_choice
 from navlab.planners.timing import Stopwatch
 
@@ -64,7 +65,7 @@ __all__ = ["CONNECTIONS", "PRMRoadmap", "prm"]
 CONNECTIONS = ("knn", "radius", "star")
 #: Vertices in a new roadmap, and the most a query may grow it to by default.
 DEFAULT_NODES = 500
-DEFAULT_MAX_NODES = 32000
+DEFAULT_MAX_NODES = _DEFAULT_MAX_NODES
 
 
 class PRMRoadmap:

@@ -60,6 +60,14 @@ from navlab.planners._continuous import (
     waypoint_result,
 )
 from navlab.planners.registry import PlannerSpec, register
+from navlab.planners.sampling._defaults import (
+    ANYTIME_ITERATIONS,
+    FIRST_PATH_ITERATIONS,
+    MIN_STEP,
+    POSE_OPTIONS,
+    STEERINGS,
+    STEP_FRACTION,
+)
 from navlab.planners.sampling.nn import GrowingNeighbors
 from navlab.planners.timing import Stopwatch
 
@@ -68,22 +76,7 @@ _C: dict[str, Any] = {"cache": True, "nogil": True}
 __all__ = ["POSE_OPTIONS", "STEERINGS", "informed_rrt_star", "rewire_gamma", "rrt", "rrt_connect",
            "rrt_star", "steering_choice"]
 
-#: Default iterations of the planners that stop at their first path, and of the anytime
-#: ones, when no time limit is given (with a time limit, all run until it).
-FIRST_PATH_ITERATIONS = 20000
-ANYTIME_ITERATIONS = 3000
-#: The default motion range (``step="auto"``): this fraction of the map's diagonal, at
-#: least :data:`MIN_STEP` cells. (OMPL's default is 0.2 of the space's extent, which on
-#: room and maze maps makes almost every motion hit a wall.)
-STEP_FRACTION = 0.05
-MIN_STEP = 2.0
 _BLOCK = 1024
-#: ``steering``: straight segments (a point), or a car's curves in (x, y, theta)
-STEERINGS = ("straight", "dubins", "reeds-shepp")
-#: the (x, y, theta) options, used with ``steering`` dubins or reeds-shepp (default None)
-POSE_OPTIONS: dict[str, Any] = {"footprint": None, "min_turn_radius": None,
-                                "start_heading": None, "goal_heading": None,
-                                "start_pose": None, "goal_pose": None, "check_step": None}
 
 
 def steering_choice(algorithm: str, steering: Any,
