@@ -107,7 +107,12 @@ class CarSpec:
     @property
     def footprint(self) -> Footprint:
         """The body as a rectangle about the rear axle (``x`` forward, metres)."""
-        return Footprint.rect(self.length, self.width, self.length / 2.0 - self.rear_overhang)
+        return self.grown(0.0)
+
+    def grown(self, margin: float) -> Footprint:
+        """The body grown by ``margin`` metres on every side (the planner's slack)."""
+        return Footprint.rect(self.length + 2.0 * margin, self.width + 2.0 * margin,
+                              self.length / 2.0 - self.rear_overhang)
 
     @property
     def radius(self) -> float:

@@ -165,9 +165,7 @@ def _plan_with(scen: CarScenario, world: World, state: CarState,
     f = world.frame
     k = 1.0 / f.res
     car = scen.robot
-    grown = car.footprint if margin == 0 else type(car.footprint).rect(
-        car.length + 2 * margin, car.width + 2 * margin,
-        car.length / 2.0 - car.rear_overhang)
+    grown = car.grown(margin)
     sx, sy = f.to_cell((state.x, state.y)).tolist()
     gx, gy = f.to_cell(scen.goal).tolist()
     prob = Problem(scen.known, (round(sx), round(sy)), (round(gx), round(gy)))
